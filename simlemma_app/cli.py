@@ -34,7 +34,7 @@ All bounds bound |V^pi(s) - V_hat^pi(s)| for every state and policy."""
 
 
 #: Modules of ``simlemma_app.commands`` that add sub-commands (in this order) when present.
-_COMMAND_MODULES = ("worst_case", "explore", "bench", "check", "paper")
+_COMMAND_MODULES = ("worst_case", "explore", "bench", "check", "paper", "deep")
 
 
 class UsageError(Exception):

@@ -507,3 +507,15 @@ def test_bench_quick_runs_and_writes_json(tmp_path, capsys):
     assert {"machine", "cases", "targets"} <= set(report)
     text = capsys.readouterr().out
     assert "PASS" in text or "FAIL" in text
+
+
+def test_bench_quick_reports_the_deep_targets(tmp_path):
+    """The deep section measures its four targets (timings are not asserted)."""
+    pytest.importorskip("torch")
+    from simlemma_app.cli import main
+
+    out = tmp_path / "bench.json"
+    assert main(["bench", "--quick", "--only", "deep", "--json", str(out)]) == 0
+    targets = [t["target"] for t in json.loads(out.read_text())["targets"]]
+    assert len(targets) == 4
+    assert any("steps/s" in t for t in targets) and any("knownness" in t for t in targets)

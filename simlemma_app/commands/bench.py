@@ -23,6 +23,10 @@ Cases:
   solve      tabular.solve against pymdptoolbox, both to the same certified sup-norm error.
   commands   'simlemma check' (quick profile) and 'simlemma figures', wall time.
   threads    the measured serial/parallel break-even of the compiled kernels.
+  deep       the deep-RL layer on one torch thread: DQN + CFN steps per second and the loop's
+             overhead beside a bare torch loop of the same two updates, the knownness query
+             against 10,000 points, the peak memory of a 100,000-step run
+             (simlemma_app/commands/bench_deep.py).
 
 --quick runs every case at a small size (a smoke test for CI; its targets are marked as not
 at the target size). The numbers are measurements for the record, never assertions.
@@ -398,7 +402,19 @@ def _threads(rep: _Report) -> dict[str, Any]:
             "in_use_entries": K.parallel_min(), "measurements": rows}  # fmt: skip
 
 
-SECTIONS = ("dense", "sparse", "planning", "solve", "explore", "commands", "threads")
+def _deep(rep: _Report, quick: bool, k: int) -> None:
+    import importlib.util
+
+    if importlib.util.find_spec("torch") is None:
+        rep.case("deep", 0, 0, "skipped: torch is not installed", (float("nan"),) * 2, 0,
+                 'pip install -e ".[deep]"')  # fmt: skip
+        return
+    from . import bench_deep
+
+    bench_deep.run(rep, quick, k)
+
+
+SECTIONS = ("dense", "sparse", "planning", "solve", "explore", "commands", "threads", "deep")
 
 
 def run(quick: bool = False, repeat: int | None = None,
@@ -424,6 +440,8 @@ def run(quick: bool = False, repeat: int | None = None,
             _commands(rep, quick)
         elif name == "threads":
             threads = _threads(rep)
+        elif name == "deep":
+            _deep(rep, quick, k)
     info["load_average_end"] = list(os.getloadavg())
     from tabular import optimistic
 

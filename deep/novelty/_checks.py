@@ -1,0 +1,58 @@
+"""Boundary checks of the novelty modules (``STYLE.md`` sections 4-5): the public methods call
+these once; the internals trust their inputs. Each error names the argument and the value."""
+
+from __future__ import annotations
+
+import torch
+
+from tabular._validation import check_scalar_int
+
+__all__ = ["check_obs_shape", "check_obs", "check_actions"]
+
+
+def check_obs_shape(obs_shape: object) -> tuple[int, ...]:
+    """An observation shape: a non-empty tuple of positive integers (an int is ``(n,)``)."""
+    if isinstance(obs_shape, (int,)) and not isinstance(obs_shape, bool):
+        obs_shape = (obs_shape,)
+    if isinstance(obs_shape, torch.Size):
+        obs_shape = tuple(obs_shape)
+    if not isinstance(obs_shape, (tuple, list)) or len(obs_shape) == 0:
+        raise ValueError(f"obs_shape must be a non-empty tuple of positive ints, got {obs_shape!r}")
+    return tuple(check_scalar_int(n, f"obs_shape[{i}]", 1) for i, n in enumerate(obs_shape))
+
+
+def _first_bad(mask: torch.Tensor) -> tuple[int, ...]:
+    flat = int(torch.argmax(mask.reshape(-1).to(torch.uint8)))
+    return tuple(int(i) for i in torch.unravel_index(torch.tensor(flat), mask.shape))
+
+
+def check_obs(obs: object, obs_shape: tuple[int, ...], name: str = "obs") -> torch.Tensor:
+    """A floating tensor of shape ``(B, *obs_shape)`` with finite entries (``B >= 0``)."""
+    if not isinstance(obs, torch.Tensor):
+        raise TypeError(f"{name} must be a torch.Tensor, got {type(obs).__name__}")
+    if not obs.is_floating_point():
+        raise TypeError(f"{name} must be a floating tensor, got dtype {obs.dtype}")
+    if tuple(obs.shape[1:]) != obs_shape or obs.ndim != len(obs_shape) + 1:
+        raise ValueError(
+            f"{name} must have shape (B, {', '.join(map(str, obs_shape))}), got {tuple(obs.shape)}"
+        )
+    finite = torch.isfinite(obs)
+    if not bool(finite.all()):
+        idx = _first_bad(~finite)
+        raise ValueError(f"{name}[{', '.join(map(str, idx))}] = {obs[idx].item()} is not finite")
+    return obs
+
+
+def check_actions(actions: object, batch: int, n_actions: int) -> torch.Tensor:
+    """An integer tensor of shape ``(batch,)`` with entries in ``[0, n_actions)``."""
+    if not isinstance(actions, torch.Tensor):
+        raise TypeError(f"actions must be a torch.Tensor, got {type(actions).__name__}")
+    if actions.is_floating_point() or actions.is_complex() or actions.dtype == torch.bool:
+        raise TypeError(f"actions must be an integer tensor, got dtype {actions.dtype}")
+    if tuple(actions.shape) != (batch,):
+        raise ValueError(f"actions must have shape ({batch},), got {tuple(actions.shape)}")
+    bad = (actions < 0) | (actions >= n_actions)
+    if bool(bad.any()):
+        i = int(torch.argmax(bad.to(torch.uint8)))
+        raise ValueError(f"actions[{i}] = {int(actions[i])} is outside [0, {n_actions})")
+    return actions.to(torch.int64)

@@ -1,0 +1,280 @@
+r"""DOIE's knownness over a covering set of visited state-actions (thesis Sec. 5.1, Eq.
+5.4-5.10, Algorithm 2; appendix C.2), for tensors.
+
+The points are state-action vectors ``x = (s, e(a))`` (:mod:`deep.novelty._encoding`: the
+flattened state, then the action features scaled by ``action_scale``), with the metric of Eq.
+5.7, :math:`d(x_1, x_2) = \|A x_1 - A x_2\|_2`, ``A`` diagonal: ``1 / (high - low)`` on the
+state features for given bounds (C.4.4), appendix C.2's adaptive
+:math:`A_{ii} = 1/(\max_X x_i - \min_X x_i + \delta)` (:func:`tabular.knownness.adaptive_scale`),
+or 1; always 1 on the action features. The module keeps Algorithm 2's
+:math:`\epsilon`-covering :math:`\hat X` of everything observed (a point is added iff it is
+farther than :math:`\epsilon` from every point kept so far, earlier points of its own batch
+included) and answers
+
+.. math:: \hat\kappa(x) = \beta(\hat d_{\min}(x)), \quad
+          \hat d_{\min}(x) = \max\{\min_{x' \in \hat X} d(x, x') - \epsilon, 0\}, \quad
+          \beta(d) = \frac{1}{1 + (d/d_0)^2}
+
+(Eq. 5.8-5.9 and 5.6: :func:`tabular.rules.optimistic_d_min`, :func:`tabular.rules.knownness`),
+an upper bound of the exact knownness :math:`\kappa(x) = \beta(\min_{x' \in X} d(x, x'))` of the
+whole history (Eq. 5.10). Before anything is observed :math:`\hat\kappa = 0`. It is the same
+set and the same numbers as :class:`tabular.knownness.CoveringSet` fed the same vectors (the
+tests check it); this class adds the tensor interface, per-action queries and a faster
+nearest-neighbour search.
+
+* ``knownness(obs, actions)``: :math:`\hat\kappa` of each pair, in ``[0, 1]``;
+* ``knownness_all(obs)``: ``(B, A)``, every action of each state, as DOIE's bootstrap
+  over ``a'`` (Eq. 5.2) and action selection (Eq. 5.3) need;
+* ``bonus(obs, actions)``: :math:`1 - \hat\kappa` (0 on known pairs, towards 1 far away);
+  actions are required.
+
+Nearest neighbours (``method``):
+
+* ``"kdtree"``: a ``scipy.spatial.cKDTree`` over the scaled covering set, rebuilt lazily: new
+  points go to an unindexed tail searched by brute force, and the tree is rebuilt at the next
+  query once the tail exceeds ``max(256, n / 16)`` points (or after a rescale), so a query costs
+  ``O(log n + tail)`` and rebuilds ``O(n log n)`` amortise to ``O(log n)`` per added point.
+* ``"cdist"``: ``torch.cdist`` (exact differences, not the matrix-product expansion) against
+  every point, in chunks of ``chunk`` queries.
+
+The default is ``"kdtree"``: for 64 queries against 10,000 points in 2-6 dimensions it measured
+about 10x faster than ``"cdist"`` on one core (the README of :mod:`deep.novelty` and the
+tests' benchmark record the numbers). Both give the same distances up to rounding (tested).
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+import torch
+from scipy.spatial import cKDTree
+from scipy.spatial.distance import cdist
+
+from tabular import rules
+from tabular._validation import check_range, check_scalar_int
+from tabular.knownness import SCALE_DELTA, adaptive_scale
+
+from ._encoding import action_dim, check_bounds, check_encoding, features
+from .base import NoveltyModule
+
+__all__ = ["Knownness", "METHODS"]
+
+METHODS = ("kdtree", "cdist")
+
+#: The kd-tree is rebuilt when its unindexed tail exceeds max(TAIL_MIN, n // TAIL_FRACTION).
+TAIL_MIN = 256
+TAIL_FRACTION = 16
+
+
+class Knownness(NoveltyModule):
+    """Covering-set knownness of state-action pairs (DOIE, thesis chapter 5).
+
+    Parameters
+    ----------
+    obs_shape, n_actions
+        As in :class:`~deep.novelty.base.NoveltyModule` (observations are flattened).
+    seed : ignored
+        Accepted for the common constructor signature; the module has no randomness.
+    d0 : float
+        Length scale of Eq. 5.6, ``> 0``.
+    eps : float
+        Covering radius of Algorithm 2, ``>= 0`` (0 keeps every distinct point).
+    action_scale : float
+        The action-space scale ``alpha > 0`` (C.4.4).
+    action_encoding : {"index", "onehot"}
+        How an action becomes features (:mod:`deep.novelty._encoding`).
+    low, high : float or array_like, optional
+        Bounds of the state features: ``A = 1 / (high - low)`` there (range 1, C.4.4).
+    adaptive : bool
+        Appendix C.2's adaptive ``A`` on the state features, set from the first batch, then
+        by :meth:`rescale` (the thesis: after each episode) or after every batch with
+        ``rescale_every_batch=True``. The ranges only grow, so ``A`` only shrinks and the set
+        stays a covering (C.2).
+    delta : float
+        C.2's constant (``1e-6``).
+    method : {"kdtree", "cdist"}
+        Nearest-neighbour search (module docstring).
+    chunk : int
+        Queries per block of the ``"cdist"`` path (memory ``chunk * len(self)`` distances).
+    """
+
+    uses_actions = True
+    has_knownness = True
+
+    def __init__(
+        self,
+        obs_shape: tuple[int, ...],
+        n_actions: int,
+        seed: int | torch.Generator | None = None,
+        *,
+        d0: float,
+        eps: float = 0.0,
+        action_scale: float = 1.0,
+        action_encoding: str = "index",
+        low: object = None,
+        high: object = None,
+        adaptive: bool = False,
+        rescale_every_batch: bool = False,
+        delta: float = SCALE_DELTA,
+        method: str = "kdtree",
+        chunk: int = 1024,
+    ) -> None:
+        super().__init__(obs_shape, n_actions)
+        self.d0 = float(check_range(d0, "d0", 0.0, lo_open=True))
+        self.eps = float(check_range(eps, "eps", 0.0))
+        self.action_scale = float(check_range(action_scale, "action_scale", 0.0, lo_open=True))
+        self.action_encoding = check_encoding(action_encoding)
+        self.delta = float(check_range(delta, "delta", 0.0, lo_open=True))
+        if method not in METHODS:
+            raise ValueError(f"method must be one of {METHODS}, got {method!r}")
+        self.method = method
+        self.chunk = check_scalar_int(chunk, "chunk", 1)
+        self.k = int(np.prod(self.obs_shape))
+        self.dim = self.k + action_dim(self.n_actions, self.action_encoding)
+        self.adaptive = bool(adaptive)
+        self.rescale_every_batch = bool(rescale_every_batch)
+        bounds = check_bounds(low, high, self.k, self.adaptive)
+        self.A = np.ones(self.dim)
+        if bounds is not None:
+            self.A[: self.k] = 1.0 / (bounds[1] - bounds[0])
+        self._lo = np.full(self.k, np.inf)
+        self._hi = np.full(self.k, -np.inf)
+        self.n_observed = 0
+        self._pts = np.empty((0, self.dim))  # unscaled covering set, capacity doubling
+        self._n = 0
+        self._tree: cKDTree | None = None
+        self._n_tree = 0  # points [0, _n_tree) are in the tree, [_n_tree, _n) the tail
+
+    # -- the covering set -------------------------------------------------------------------
+
+    def __len__(self) -> int:
+        """Number of points in the covering set."""
+        return self._n
+
+    @property
+    def points(self) -> np.ndarray:
+        """The covering set ``(n, dim)``, unscaled, in insertion order (a copy)."""
+        return self._pts[: self._n].copy()
+
+    def features(self, obs: torch.Tensor, actions: torch.Tensor) -> np.ndarray:
+        """The unscaled state-action vectors ``(B, dim)`` of a batch (float64)."""
+        x = self._obs(obs)
+        a = self._actions(actions, x.shape[0], required=True)
+        return self._features(x, a)
+
+    def _features(self, obs: torch.Tensor, actions: torch.Tensor) -> np.ndarray:
+        return features(obs, actions, self.n_actions, self.action_scale, self.action_encoding)
+
+    def rescale(self) -> None:
+        """Adaptive only: set ``A`` from the state ranges observed so far (appendix C.2)."""
+        if not (self.adaptive and self.n_observed):
+            return
+        new = self.A.copy()
+        new[: self.k] = adaptive_scale(self._lo, self._hi, self.delta)
+        if not np.array_equal(new, self.A):
+            self.A = new
+            self._tree, self._n_tree = None, 0  # distances changed: re-index
+
+    def _append(self, x: np.ndarray) -> None:
+        n, b = self._n, x.shape[0]
+        if n + b > self._pts.shape[0]:
+            grown = np.empty((max(n + b, 2 * self._pts.shape[0], 256), self.dim))
+            grown[:n] = self._pts[:n]
+            self._pts = grown
+        self._pts[n : n + b] = x
+        self._n = n + b
+
+    def _nearest(self, y: np.ndarray) -> np.ndarray:
+        """Distance from each scaled query row to the nearest scaled covering point."""
+        if self._n == 0:
+            return np.full(y.shape[0], np.inf)
+        if self.method == "cdist":
+            return self._nearest_cdist(y)
+        return self._nearest_kdtree(y)
+
+    def _nearest_cdist(self, y: np.ndarray) -> np.ndarray:
+        stored = torch.from_numpy(self._pts[: self._n] * self.A)
+        q = torch.from_numpy(y)
+        out = torch.empty(y.shape[0], dtype=torch.float64)
+        for lo in range(0, y.shape[0], self.chunk):
+            dist = torch.cdist(
+                q[lo : lo + self.chunk], stored, compute_mode="donot_use_mm_for_euclid_dist"
+            )
+            out[lo : lo + self.chunk] = dist.min(dim=1).values
+        return out.numpy()
+
+    def _nearest_kdtree(self, y: np.ndarray) -> np.ndarray:
+        tail = self._n - self._n_tree
+        if self._tree is None or tail > max(TAIL_MIN, self._n_tree // TAIL_FRACTION):
+            self._tree = cKDTree(self._pts[: self._n] * self.A)
+            self._n_tree, tail = self._n, 0
+        d, _ = self._tree.query(y, k=1)
+        if tail:
+            rest = cdist(y, self._pts[self._n_tree : self._n] * self.A).min(axis=1)
+            d = np.minimum(d, rest)
+        return d
+
+    def _observe(self, obs: torch.Tensor, actions: torch.Tensor | None) -> None:
+        x = self._features(obs, actions)
+        if x.shape[0] == 0:
+            return
+        s = x[:, : self.k]
+        self._lo = np.minimum(self._lo, s.min(axis=0))
+        self._hi = np.maximum(self._hi, s.max(axis=0))
+        first = self.n_observed == 0
+        self.n_observed += x.shape[0]
+        if self.adaptive and (first or self.rescale_every_batch):
+            # From the first batch's ranges on, the ranges only grow and A only shrinks (C.2).
+            self.rescale()
+        y = x * self.A
+        far = np.flatnonzero(self._nearest(y) > self.eps)  # covered by the old set: skipped
+        added: list[int] = []
+        for i in far:  # Algorithm 2 within the batch, in order
+            if added and np.min(np.linalg.norm(y[added] - y[i], axis=1)) <= self.eps:
+                continue
+            added.append(int(i))
+        if added:
+            self._append(x[added])
+
+    # -- queries ----------------------------------------------------------------------------
+
+    def _kappa(self, x: np.ndarray) -> np.ndarray:
+        d_hat = rules.optimistic_d_min(self._nearest(x * self.A), self.eps)  # Eq. 5.8
+        return rules.knownness(d_hat, self.d0)  # Eq. 5.9 (Eq. 5.6 at d_hat)
+
+    def _knownness(self, obs: torch.Tensor, actions: torch.Tensor) -> torch.Tensor:
+        return torch.from_numpy(self._kappa(self._features(obs, actions))).to(obs.dtype)
+
+    def d_min_hat(self, obs: torch.Tensor, actions: torch.Tensor) -> torch.Tensor:
+        """Eq. 5.8's ``max(d(x, covering set) - eps, 0)`` of each pair, scaled metric
+        (``inf`` before anything is observed), float64 ``(B,)``."""
+        y = self.features(obs, actions) * self.A
+        return torch.from_numpy(rules.optimistic_d_min(self._nearest(y), self.eps))
+
+    def _bonus(self, obs: torch.Tensor, actions: torch.Tensor | None) -> torch.Tensor:
+        if actions is None:
+            raise ValueError("actions are required by Knownness.bonus, got None")
+        return 1.0 - self._knownness(obs, actions)
+
+    # -- state ------------------------------------------------------------------------------
+
+    def state_dict(self) -> dict[str, Any]:
+        return {
+            "points": self.points,
+            "A": self.A.copy(),
+            "lo": self._lo.copy(),
+            "hi": self._hi.copy(),
+            "n_observed": self.n_observed,
+        }
+
+    def load_state_dict(self, state: dict[str, Any]) -> None:
+        pts = np.asarray(state["points"], dtype=np.float64)
+        if pts.ndim != 2 or pts.shape[1] != self.dim:
+            raise ValueError(f"points must have shape (n, {self.dim}), got {pts.shape}")
+        self._pts, self._n = pts.copy(), pts.shape[0]
+        self.A = np.asarray(state["A"], dtype=np.float64).copy()
+        self._lo = np.asarray(state["lo"], dtype=np.float64).copy()
+        self._hi = np.asarray(state["hi"], dtype=np.float64).copy()
+        self.n_observed = int(state["n_observed"])
+        self._tree, self._n_tree = None, 0
