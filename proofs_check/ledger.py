@@ -47,10 +47,19 @@ class Status(enum.StrEnum):
     TEXT_ERROR = "holds, but the printed proof or text has an error"
     FALSE = "false as printed"
     NOT_CHECKABLE = "not checkable here"
+    #: The two statuses of a *measured* claim (an experimental statement, decided by the
+    #: records of a validation run, :mod:`deep.validate`); neither is a failure of the ledger.
+    REPRODUCED = "reproduced at small scale"
+    NOT_REPRODUCED = "not reproduced at small scale"
+
+
+#: The statuses a measured claim can earn.
+MEASURED_STATUSES = (Status.REPRODUCED.value, Status.NOT_REPRODUCED.value)
 
 
 #: Kinds of check; every :class:`Evidence` names one.
-CHECK_KINDS = ("symbolic", "property", "adversarial", "monte-carlo", "proof-step", "witness")
+CHECK_KINDS = ("symbolic", "property", "adversarial", "monte-carlo", "proof-step", "witness",
+               "measurement")
 
 
 @dataclass(frozen=True)
@@ -157,6 +166,11 @@ class Claim:
         ``True`` for results beyond the thesis (our own, e.g. an exact supremum).
     checks : list of (name, function)
         Registered by :func:`check`.
+    measured : bool
+        An experimental statement: its checks are measurements (``kind="measurement"``,
+        ``details["reproduced"]``), and the status it earns is :attr:`Status.REPRODUCED` or
+        :attr:`Status.NOT_REPRODUCED` from the records, whichever it is (``status`` is only the
+        thesis's expectation; a claim that does not reproduce is a result, not a failure).
     """
 
     id: str
@@ -166,6 +180,7 @@ class Claim:
     erratum: str | None = None
     ours: bool = False
     checks: list[tuple[str, CheckFn]] = field(default_factory=list)
+    measured: bool = False
 
 
 #: Every claim, by id, in registration order.
@@ -180,13 +195,17 @@ def claim(
     *,
     erratum: str | None = None,
     ours: bool = False,
+    measured: bool = False,
 ) -> Claim:
-    """Register a claim (ids are unique; an erratum is required for errata statuses)."""
+    """Register a claim (ids are unique; an erratum is required for errata statuses; a
+    ``measured`` claim has status :attr:`Status.REPRODUCED`, the thesis's expectation)."""
     if id in REGISTRY:
         raise ValueError(f"claim id {id!r} is registered twice")
     if status in (Status.TEXT_ERROR, Status.FALSE) and not erratum:
         raise ValueError(f"claim {id!r} has status {status.value!r} but no erratum text")
-    c = Claim(id, reference, statement, Status(status), erratum, ours)
+    if measured != (Status(status) in (Status.REPRODUCED, Status.NOT_REPRODUCED)):
+        raise ValueError(f"claim {id!r}: measured claims, and only they, take a measured status")
+    c = Claim(id, reference, statement, Status(status), erratum, ours, measured=measured)
     REGISTRY[id] = c
     return c
 

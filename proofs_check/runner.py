@@ -6,7 +6,16 @@ import time
 from dataclasses import dataclass, field
 from typing import Any
 
-from .ledger import PROFILES, Claim, Profile, Status, all_claims, get, run_check
+from .ledger import (
+    MEASURED_STATUSES,
+    PROFILES,
+    Claim,
+    Profile,
+    Status,
+    all_claims,
+    get,
+    run_check,
+)
 
 __all__ = ["ClaimResult", "LedgerResult", "run_ledger", "FAILED", "NO_CHECK"]
 
@@ -65,9 +74,22 @@ class LedgerResult:
 def _earned(c: Claim, evidence: list[dict[str, Any]]) -> str:
     if not evidence:
         return NO_CHECK
-    if all(e["passed"] for e in evidence):
-        return Status(c.status).value
-    return FAILED
+    if not all(e["passed"] for e in evidence):
+        return FAILED
+    if c.measured:  # the records decide, whichever way
+        flags = [e["details"].get("reproduced") for e in evidence]
+        if any(f is None for f in flags):
+            return Status.NOT_CHECKABLE.value  # the experiment cannot run here (no torch)
+        return (Status.REPRODUCED if all(flags) else Status.NOT_REPRODUCED).value
+    return Status(c.status).value
+
+
+def _claimed(c: Claim, earned: str) -> str:
+    """What the claim is reported against: its status, or for a measured claim whatever its
+    measurement earned (both outcomes are results)."""
+    if c.measured and earned in (*MEASURED_STATUSES, Status.NOT_CHECKABLE.value):
+        return earned
+    return Status(c.status).value
 
 
 def run_ledger(
@@ -138,7 +160,7 @@ def run_ledger(
                 id=c.id,
                 reference=c.reference,
                 statement=c.statement,
-                claimed=Status(c.status).value,
+                claimed=_claimed(c, _earned(c, ev)),
                 status=_earned(c, ev),
                 erratum=c.erratum,
                 ours=c.ours,

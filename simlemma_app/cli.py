@@ -34,7 +34,7 @@ All bounds bound |V^pi(s) - V_hat^pi(s)| for every state and policy."""
 
 
 #: Modules of ``simlemma_app.commands`` that add sub-commands (in this order) when present.
-_COMMAND_MODULES = ("worst_case", "explore", "bench", "check", "paper", "deep")
+_COMMAND_MODULES = ("worst_case", "explore", "bench", "check", "paper", "deep", "validate")
 
 
 class UsageError(Exception):
@@ -478,6 +478,10 @@ def main(argv: Sequence[str] | None = None) -> int:
     except (UsageError, ValueError, TypeError, KeyError) as exc:
         msg = exc.args[0] if exc.args else str(exc)
         print(f"simlemma {args.command}: error: {msg}", file=sys.stderr)
+        return 2
+    except OSError as exc:  # a path that cannot be read or written: the user's input
+        where = f": {exc.filename!r}" if getattr(exc, "filename", None) else ""
+        print(f"simlemma {args.command}: error: {exc.strerror or exc}{where}", file=sys.stderr)
         return 2
 
 

@@ -72,6 +72,10 @@ FIGURE_RULES: tuple[tuple[tuple[str, ...], tuple[str, ...]], ...] = (
     (("sec-6.*", "eq-6.*", "eq-D.*"), ("optimism",)),
     (("sec-3.1*", "sec-A.1*", "eq-A.1"), ("cfn-variance",)),
     (("eq-5.*", "sec-5.1.1", "alg-2"), ("knownness",)),
+    (("fig-6.1-*", "sec-6.2.2-bounded"), ("validate-vmi-vs-bbe",)),
+    (("fig-3.*", "fig-A.*"), ("validate-cfn-counts",)),
+    (("fig-5.*",), ("validate-doie-coverage",)),
+    (("fitted-q-*",), ("validate-fitted-q",)),
 )
 
 #: Captions of the figures we know; any other figure is captioned by its compute function's
@@ -433,6 +437,14 @@ def report_markdown(
             f"**Statement:** {_md(c.statement)}",
             "",
         ]
+    measured = _measured(plan)
+    out += ["## The deep claims, measured at small scale", "", _MEASURED_INTRO, ""]
+    if not measured:
+        out += ["None recorded.", ""]
+    for c in measured:
+        out += [f"### `{c.id}`: {_md(c.reference)}", "", f"**Status:** {_md(_status(c))}", "",
+                f"**The thesis's statement:** {_md(c.statement)}", ""]  # fmt: skip
+        out += [f"- {_md(evidence_line(ev))}" for ev in c.evidence] + [""]
     out += ["## Summary of statuses", "", "| status | claims |", "|---|---|"]
     out += [f"| {_md_cell(s)} | {n} |" for s, n in _counts(plan.claims)]
     out += ["", "| id | thesis | status |", "|---|---|---|"]
@@ -441,6 +453,23 @@ def report_markdown(
         out.append(f"| `{c.id}` | {_md_cell(c.reference)} | {_md_cell(_status(c))}{ours_tag} |")
     out.append("")
     return "\n".join(out)
+
+
+_MEASURED_INTRO = (
+    "The experimental statements of chapters 3, 5 and 6, measured by the validation runs of "
+    "`simlemma validate` (the DQN and novelty modules of the deep layer, on CPU, in minutes). "
+    "Each states the thesis's claim and a pass criterion fixed before running; its status is "
+    "computed from the records, whichever way they point: \"reproduced at small scale\" or "
+    "\"not reproduced at small scale\". A non-reproduction at this scale is a result, not a "
+    "refutation of the thesis's GPU-scale experiments."
+)
+
+
+def _measured(plan: _Plan) -> list[ClaimResult]:
+    """The measured claims (their evidence is a measurement), in thesis order."""
+    return sorted((c for c in plan.claims if c.evidence
+                   and all(ev.get("kind") == "measurement" for ev in c.evidence)),
+                  key=_order(plan))  # fmt: skip
 
 
 def _order(plan: _Plan):
@@ -651,6 +680,16 @@ def report_latex(
             r"\textbf{Statement:} " + e(c.statement),
             "",
         ]
+    out += [r"\section{The deep claims, measured at small scale}", "", e(_MEASURED_INTRO), ""]
+    measured = _measured(plan)
+    if not measured:
+        out += ["None recorded.", ""]
+    for c in measured:
+        out += [r"\subsection*{" + _tt(c.id) + ": " + e(c.reference) + "}", "",
+                r"\textbf{Status:} " + e(_status(c)), "",
+                r"\textbf{The thesis's statement:} " + e(c.statement), ""]  # fmt: skip
+        out += [r"\begin{itemize}"] + [r"\item " + e(evidence_line(ev)) for ev in c.evidence]
+        out += [r"\end{itemize}", ""]
     out += [
         r"\section{Summary of statuses}",
         "",

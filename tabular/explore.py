@@ -21,10 +21,8 @@ from __future__ import annotations
 
 import csv
 import io
-import json
 import math
 import os
-import tempfile
 import time
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -37,6 +35,7 @@ from .agents import AGENTS, Agent, make_agent
 from .envs import ENVIRONMENTS, TabularEnv, make_env
 from .iteration import warm_up
 from .metrics import PolicyValueCache, optimal_values, oracle_expected_rewards, trajectory_metrics
+from .sweep import run_sweep
 
 __all__ = [
     "Trajectory",
@@ -152,7 +151,9 @@ class RunRecord:
     stats : dict
         Agent counters (plans, backups, episodes, ...).
     elapsed : float
-        Wall-clock seconds (not part of the result proper: excluded from :meth:`result`).
+        Wall-clock seconds of the run, in memory only: never written into the record (its
+        JSON, :meth:`to_dict`, leaves it out, so identical runs give identical files); a sweep
+        returns it apart (:attr:`SweepResult.timings`).
     """
 
     config: dict[str, Any]
@@ -169,20 +170,21 @@ class RunRecord:
     elapsed: float = 0.0
 
     def to_dict(self) -> dict[str, Any]:
-        return _jsonable({k: getattr(self, k) for k in self.__dataclass_fields__})
+        """The record as JSON-ready data, without the wall-clock ``elapsed``."""
+        return _jsonable({k: getattr(self, k) for k in self.__dataclass_fields__
+                          if k != "elapsed"})  # fmt: skip
 
     @classmethod
-    def from_dict(cls, d: dict[str, Any]) -> RunRecord:
-        missing = [k for k in cls.__dataclass_fields__ if k not in d]
+    def from_dict(cls, d: dict[str, Any], elapsed: float = 0.0) -> RunRecord:
+        fields = [k for k in cls.__dataclass_fields__ if k != "elapsed"]
+        missing = [k for k in fields if k not in d]
         if missing:
             raise ValueError(f"run record lacks fields {missing}")
-        return cls(**{k: d[k] for k in cls.__dataclass_fields__})
+        return cls(**{k: d[k] for k in fields}, elapsed=float(elapsed))
 
     def result(self) -> dict[str, Any]:
         """The record without ``elapsed``: what must be identical across reruns."""
-        d = self.to_dict()
-        d.pop("elapsed")
-        return d
+        return self.to_dict()
 
 
 def _check_names(env_name: str, agent_names: list[str]) -> None:
@@ -311,40 +313,27 @@ def run(
     return _run_config(config, env)
 
 
-def _atomic_write_json(path: Path, data: Any) -> None:
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
-    try:
-        with os.fdopen(fd, "w") as f:
-            json.dump(data, f, indent=1)
-            f.flush()
-            os.fsync(f.fileno())
-        os.replace(tmp, path)
-    except BaseException:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
-        raise
-
-
 def _record_path(out: Path, agent: str, seed: int) -> Path:
     return out / f"{agent}__seed{seed}.json"
 
 
-def _task(config: dict[str, Any], env_params: dict[str, Any] | None, path: str | None) -> dict:
-    env = make_env(config["env"], **(env_params or {}))
+def _sweep_task(config: dict[str, Any]) -> dict[str, Any]:
+    """One run of a sweep, from its configuration alone (what :func:`tabular.sweep.run_sweep`
+    sends to a worker)."""
+    env = make_env(config["env"], **config["env_params"])
     rec = _run_config(config, env)
-    d = rec.to_dict()
-    if path is not None:
-        _atomic_write_json(Path(path), d)
-    return d
+    return rec.to_dict(), {"elapsed": rec.elapsed}
 
 
 @dataclass(frozen=True, eq=False)
 class SweepResult:
-    """Records of a sweep (ordered by agent, then seed) and how many were run or loaded."""
+    """Records of a sweep (ordered by agent, then seed), how many were run or loaded, and the
+    wall-clock seconds of the runs computed now (``"<agent>__seed<k>"`` -> seconds)."""
 
     records: list[RunRecord]
     ran: int
     loaded: int
+    timings: dict[str, float] = field(default_factory=dict)
 
 
 def sweep(
@@ -360,6 +349,9 @@ def sweep(
     agent_params: dict[str, dict[str, Any]] | None = None,
     replan: int | str | None = None,
     progress: bool = True,
+    backend: str = "loky",
+    scheduler: str | None = None,
+    client: Any = None,
 ) -> SweepResult:
     """Run every agent with every seed, in parallel, resumably.
 
@@ -387,6 +379,10 @@ def sweep(
         Planning schedule of MBIE, MBIE-EB, VMI and R-max (default: every step).
     progress : bool, optional
         Show a tqdm progress bar.
+    backend, scheduler, client : optional
+        Where the runs go (:func:`tabular.sweep.run_sweep`): ``"loky"`` (local processes,
+        ``n_jobs`` of them) or ``"dask"`` (a ``dask.distributed`` cluster: an existing
+        ``client``, or the scheduler at address ``scheduler``); the records are the same.
     """
     agents = list(agents)
     _check_names(env_name, agents)
@@ -411,61 +407,40 @@ def sweep(
         v_star, _ = optimal_values(make_env(env_name, **(env_params or {})).model)
         epsilon = 0.1 * float(np.max(v_star))
     out_dir = None if out is None else Path(out)
-    if out_dir is not None:
-        out_dir.mkdir(parents=True, exist_ok=True)
 
-    records: dict[tuple[str, int], RunRecord] = {}
-    todo: list[tuple[tuple[str, int], dict[str, Any], str | None]] = []
+    tasks: list[tuple[str, dict[str, Any]]] = []
     for name in agents:
         params = dict(agent_params.get(name, {}))
         if replan is not None and name in REPLANNING_AGENTS:
             params["replan"] = replan
         for seed in seed_list:
             config, _ = _resolve(env_name, name, steps, seed, epsilon, env_params, params)
-            path = None if out_dir is None else _record_path(out_dir, name, seed)
-            if path is not None and path.exists():
-                try:
-                    old = RunRecord.from_dict(json.loads(path.read_text()))
-                except (ValueError, TypeError) as exc:
-                    raise ValueError(f"{path} is not a valid run record: {exc}") from exc
-                if old.config == config:
-                    records[(name, seed)] = old
-                    continue
-                diff = sorted(
-                    k for k in set(config) | set(old.config) if config.get(k) != old.config.get(k)
-                )
-                raise ValueError(
-                    f"{path} holds a run with a different configuration (differs in {diff}); "
-                    f"use another output directory or delete it"
-                )
-            todo.append(((name, seed), config, None if path is None else str(path)))
+            tasks.append((_record_path(Path("."), name, seed).stem, config))
 
-    loaded = len(records)
-    if todo:
-        bar = None
-        if progress:
-            from tqdm.auto import tqdm
+    bar = None
+    if progress:
+        from tqdm.auto import tqdm
 
-            bar = tqdm(total=len(todo), desc=f"explore {env_name}", unit="run")
-        try:
-            if n_jobs == 1 or len(todo) == 1:
-                results = (_task(c, env_params, p) for _, c, p in todo)
-            else:
-                from joblib import Parallel, delayed
+        bar = tqdm(total=len(tasks), desc=f"explore {env_name}", unit="run")
 
-                results = Parallel(n_jobs=n_jobs, return_as="generator_unordered")(
-                    delayed(_task)(c, env_params, p) for _, c, p in todo
-                )
-            for d in results:
-                rec = RunRecord.from_dict(d)
-                records[(rec.config["agent"], rec.config["seed"])] = rec
-                if bar is not None:
-                    bar.update(1)
-        finally:
-            if bar is not None:
-                bar.close()
-    ordered = [records[(a, s)] for a in agents for s in seed_list]
-    return SweepResult(records=ordered, ran=len(todo), loaded=loaded)
+    def advance(done: int, total: int) -> None:
+        if bar is not None:
+            bar.n = done
+            bar.refresh()
+
+    try:
+        outcome = run_sweep(_sweep_task, tasks, out=out_dir, jobs=n_jobs, backend=backend,
+                            scheduler=scheduler, client=client, progress=advance)  # fmt: skip
+    finally:
+        if bar is not None:
+            bar.close()
+    try:
+        ordered = [RunRecord.from_dict(d, outcome.timings.get(name, {}).get("elapsed", 0.0))
+                   for (name, _), d in zip(tasks, outcome.records, strict=True)]  # fmt: skip
+    except (ValueError, TypeError) as exc:
+        raise ValueError(f"{out_dir} holds a record that is not a valid run record: {exc}") from exc
+    timings = {name: float(t["elapsed"]) for name, t in outcome.timings.items()}
+    return SweepResult(records=ordered, ran=outcome.ran, loaded=outcome.loaded, timings=timings)
 
 
 def _mean_se(x: list[float]) -> tuple[float, float]:
@@ -504,7 +479,8 @@ def summary_csv(rows: list[dict[str, Any]]) -> str:
 
 
 def runs_csv(records: list[RunRecord]) -> str:
-    """One CSV line per run: agent, seed, the three metrics, oracle reward, elapsed."""
+    """One CSV line per run: agent, seed, the three metrics, oracle reward (no wall-clock
+    time: the same sweep gives the same bytes)."""
     buf = io.StringIO()
     w = csv.writer(buf, lineterminator="\n")
     w.writerow(
@@ -515,7 +491,6 @@ def runs_csv(records: list[RunRecord]) -> str:
             "sample_complexity",
             "regret",
             "oracle_reward",
-            "elapsed",
         ]
     )
     for r in records:
@@ -527,7 +502,6 @@ def runs_csv(records: list[RunRecord]) -> str:
                 r.sample_complexity,
                 r.regret,
                 r.oracle_reward,
-                f"{r.elapsed:.3f}",
             ]
         )
     return buf.getvalue()

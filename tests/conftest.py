@@ -26,3 +26,20 @@ settings.register_profile(
     suppress_health_check=[HealthCheck.too_slow],
 )
 settings.load_profile(os.environ.get("HYPOTHESIS_PROFILE", "ci"))
+
+
+import pytest  # noqa: E402
+
+
+@pytest.fixture(autouse=True, scope="session")
+def _results_in_a_temporary_directory(tmp_path_factory):
+    """Validation records (``deep.validate``) go to a session directory, not the repo's
+    ``results/``: the quick experiments run once per session and are shared by the ledger's
+    measured claims and the tests."""
+    old = os.environ.get("SIMLEMMA_RESULTS")
+    os.environ["SIMLEMMA_RESULTS"] = str(tmp_path_factory.mktemp("results"))
+    yield
+    if old is None:
+        os.environ.pop("SIMLEMMA_RESULTS", None)
+    else:
+        os.environ["SIMLEMMA_RESULTS"] = old

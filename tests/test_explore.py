@@ -209,3 +209,21 @@ def test_explore_help_explains_numbers(capsys):
     text = capsys.readouterr().out
     for word in ("--steps", "--seeds", "--epsilon", "--replan", "oracle", "standard error"):
         assert word in text
+
+
+def test_the_same_explore_command_twice_gives_byte_identical_directories(tmp_path):
+    """Records, CSVs, the summary and the figure hold no wall-clock time (issue: timings
+    apart); wall times go only to --timings."""
+    from simlemma_app.cli import main
+
+    for d in ("a", "b"):
+        argv = ["explore", "--env", "riverswim", "--agents", "mbie,qlearning", "--steps", "300",
+                "--seeds", "2", "--out", str(tmp_path / d), "--no-progress",
+                "--timings", str(tmp_path / f"{d}.timings.json")]  # fmt: skip
+        assert main(argv) == 0
+    a = {p.name: p.read_bytes() for p in sorted((tmp_path / "a").iterdir())}
+    b = {p.name: p.read_bytes() for p in sorted((tmp_path / "b").iterdir())}
+    assert set(a) >= {"summary.csv", "runs.csv", "summary.json", "learning_curves.png"}
+    assert a == b
+    timings = json.loads((tmp_path / "a.timings.json").read_text())
+    assert set(timings) == {"mbie__seed0", "mbie__seed1", "qlearning__seed0", "qlearning__seed1"}

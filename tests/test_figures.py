@@ -49,8 +49,14 @@ def _pairs(ax):
     return [(classic[k], tight[k]) for k in classic]
 
 
+#: The figures of the validation experiments (their data come from stored records).
+VALIDATION = ["validate-cfn-counts", "validate-vmi-vs-bbe", "validate-doie-coverage",
+              "validate-fitted-q"]  # fmt: skip
+
+
 def test_registry_names_every_figure():
-    assert list(fg.FIGURES) == ["figure-4-2", "finite-horizon", "options", *NEW_TINY]
+    assert list(fg.FIGURES) == ["figure-4-2", "finite-horizon", "options", *NEW_TINY,
+                                *VALIDATION]  # fmt: skip
     for entry in fg.FIGURES.values():
         assert isinstance(entry, fg.FigureEntry)
         assert callable(entry.compute) and callable(entry.plot)

@@ -27,11 +27,12 @@ NOTEBOOKS = sorted(p.stem for p in NOTEBOOK_DIR.glob("[0-9][0-9]_*.py"))
 KERNEL = "python3"
 
 
-def test_the_three_notebooks_exist():
+def test_the_four_notebooks_exist():
     assert NOTEBOOKS == [
         "01_simulation_lemma",
         "02_mbie_vmi_riverswim",
         "03_property_based_bound_checking",
+        "04_cfn_and_vmi_at_small_scale",
     ]
 
 

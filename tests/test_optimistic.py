@@ -502,7 +502,9 @@ def test_bench_quick_runs_and_writes_json(tmp_path, capsys):
     from simlemma_app.cli import main
 
     out = tmp_path / "bench.json"
-    assert main(["bench", "--quick", "--json", str(out)]) == 0
+    # every section but deep, which has its own test below
+    only = "dense,sparse,planning,solve,explore,commands,threads"
+    assert main(["bench", "--quick", "--only", only, "--json", str(out)]) == 0
     report = json.loads(out.read_text())
     assert {"machine", "cases", "targets"} <= set(report)
     text = capsys.readouterr().out

@@ -93,6 +93,8 @@ def cmd_explore(args: argparse.Namespace) -> int:
         raise UsageError(f"--seeds must be >= 1, got {args.seeds}")
     if args.jobs == 0 or args.jobs < -1:
         raise UsageError(f"--jobs must be a positive integer or -1, got {args.jobs}")
+    if args.scheduler is not None and args.backend != "dask":
+        raise UsageError("--scheduler needs --backend dask")
     if args.epsilon is not None and args.epsilon < 0:
         raise UsageError(f"--epsilon must be >= 0, got {args.epsilon}")
     out = Path(args.out or f"explore-{args.env}-{args.steps}")
@@ -107,7 +109,11 @@ def cmd_explore(args: argparse.Namespace) -> int:
         epsilon=args.epsilon,
         replan=args.replan,
         progress=not args.no_progress,
+        backend=args.backend,
+        scheduler=args.scheduler,
     )
+    if args.timings:
+        Path(args.timings).write_text(json.dumps(res.timings, indent=1, sort_keys=True) + "\n")
     elapsed = time.perf_counter() - t0
     rows = ex.summarize(res.records)
     (out / "summary.csv").write_text(ex.summary_csv(rows))
@@ -147,5 +153,12 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--out", help="output directory (default explore-ENV-STEPS)")
     p.add_argument("--epsilon", type=float, help="sample-complexity accuracy E >= 0")
     p.add_argument("--replan", type=_parse_replan, help="re-plan every K steps or 'doubling'")
+    p.add_argument("--backend", choices=("loky", "dask"), default="loky",
+                   help="loky (local processes, default) or dask (a dask.distributed cluster)")
+    p.add_argument("--scheduler", metavar="ADDR",
+                   help="dask scheduler address, e.g. tcp://host:8786 (with --backend dask)")
+    p.add_argument("--timings", metavar="FILE",
+                   help="write the wall-clock seconds of the runs computed now to FILE (JSON); "
+                        "the records never hold times")
     p.add_argument("--no-progress", action="store_true", help="hide the progress bar")
     p.set_defaults(func=cmd_explore)

@@ -40,6 +40,10 @@ from .knownness import KnownnessData, knownness_data, plot_knownness
 from .optimism import OPTIMISM_METHODS, OptimismData, optimism_data, plot_optimism
 from .options import OptionsData, options_data, plot_options
 from .registry import FIGURES, FigureEntry
+from .validate_cfn_counts import plot_validate_cfn_counts, validate_cfn_counts_data
+from .validate_doie_coverage import plot_validate_doie_coverage, validate_doie_coverage_data
+from .validate_fitted_q import plot_validate_fitted_q, validate_fitted_q_data
+from .validate_vmi_vs_bbe import plot_validate_vmi_vs_bbe, validate_vmi_vs_bbe_data
 
 __all__ = [
     "FIGURES",
@@ -69,17 +73,40 @@ __all__ = [
     "plot_knownness",
     "plot_optimism",
     "plot_options",
+    "plot_validate_cfn_counts",
+    "plot_validate_doie_coverage",
+    "plot_validate_fitted_q",
+    "plot_validate_vmi_vs_bbe",
+    "validate_cfn_counts_data",
+    "validate_doie_coverage_data",
+    "validate_fitted_q_data",
+    "validate_vmi_vs_bbe_data",
     "write_figures",
 ]
 
 
+def _needs_deep(name: str) -> bool:
+    """The figures of the validation experiments need the deep layer (torch, gymnasium)."""
+    return name.startswith("validate-")
+
+
+def _deep_available() -> bool:
+    import importlib.util
+
+    return all(importlib.util.find_spec(m) is not None for m in ("torch", "gymnasium"))
+
+
 def _names(only: str | Iterable[str] | None) -> list[str]:
-    if only is None:
-        return list(FIGURES)
+    if only is None:  # every figure this installation can draw
+        deep = _deep_available()
+        return [n for n in FIGURES if deep or not _needs_deep(n)]
     names = [only] if isinstance(only, str) else list(only)
     unknown = [n for n in names if n not in FIGURES]
     if unknown:
         raise ValueError(f"only = {unknown!r} names unknown figures; known: {sorted(FIGURES)}")
+    missing = [n for n in names if _needs_deep(n)]
+    if missing and not _deep_available():
+        raise ValueError(f"figures {missing} need the deep layer: pip install -e '.[deep]'")
     return list(dict.fromkeys(names))
 
 
@@ -101,7 +128,8 @@ def write_figures(
     out_dir : path-like
         Output directory, created (with parents) if missing.
     only : str or iterable of str, optional
-        Names in :data:`FIGURES` to write; default all.
+        Names in :data:`FIGURES` to write; default all that this installation can draw (the
+        ``validate-*`` figures need the deep layer, torch and gymnasium).
     formats : str or iterable of str, optional
         Any of ``"png"``, ``"pdf"``, ``"svg"``. Default PNG and PDF.
     on_written : callable ``(name, seconds, paths)``, optional

@@ -20,6 +20,10 @@ from .finite_horizon import finite_horizon_data, plot_finite_horizon
 from .knownness import knownness_data, plot_knownness
 from .optimism import optimism_data, plot_optimism
 from .options import options_data, plot_options
+from .validate_cfn_counts import plot_validate_cfn_counts, validate_cfn_counts_data
+from .validate_doie_coverage import plot_validate_doie_coverage, validate_doie_coverage_data
+from .validate_fitted_q import plot_validate_fitted_q, validate_fitted_q_data
+from .validate_vmi_vs_bbe import plot_validate_vmi_vs_bbe, validate_vmi_vs_bbe_data
 
 if TYPE_CHECKING:  # pragma: no cover
     from matplotlib.figure import Figure
@@ -56,4 +60,15 @@ FIGURES: dict[str, FigureEntry] = {
                                 "appendix A.1: variance of CFN's inverse-count estimate"),
     "knownness": FigureEntry(knownness_data, plot_knownness,
                              "Sec. 5.1 (Figure 5.1): covering set and knownness"),
+    # The validation experiments (simlemma validate): from stored records, else the quick
+    # profile (trained and stored on first use; needs torch).
+    "validate-cfn-counts": FigureEntry(validate_cfn_counts_data, plot_validate_cfn_counts,
+                                       "Fig. 3.2-3.3 analog: CFN's bonus vs 1/sqrt(N), ablations"),
+    "validate-vmi-vs-bbe": FigureEntry(validate_vmi_vs_bbe_data, plot_validate_vmi_vs_bbe,
+                                       "Fig. 6.1 analog: VMI vs BBE over bonus scales"),
+    "validate-doie-coverage": FigureEntry(validate_doie_coverage_data,
+                                          plot_validate_doie_coverage,
+                                          "Fig. 5.3, 5.5 analog: maze coverage, cover radius"),
+    "validate-fitted-q": FigureEntry(validate_fitted_q_data, plot_validate_fitted_q,
+                                     "fitted Q iteration vs the tabular backup of each rule"),
 }

@@ -1,0 +1,38 @@
+"""Small deep-RL validation runs of the thesis's experimental claims (chapters 3, 5, 6).
+
+``validate(name, profile, seeds, out, jobs, backend, ...)`` (:mod:`.runner`) runs one named
+experiment (:mod:`.base`) through the shared sweep runner (:mod:`tabular.sweep`): one atomic
+record per configuration and seed, resumable, the same records locally and on a dask cluster;
+then its summary (every measured quantity and its verdict) and a CSV.
+
+Experiments: ``cfn-counts`` (:mod:`.cfn_counts`), ``vmi-vs-bbe`` (:mod:`.vmi_vs_bbe`),
+``doie-coverage`` (:mod:`.doie_coverage`), ``fitted-q`` (:mod:`.fitted_q`).
+"""
+
+from __future__ import annotations
+
+import importlib
+
+__all__ = ["EXPERIMENT_MODULES", "names"]
+
+#: Module of each experiment (imported on first use: they need torch).
+EXPERIMENT_MODULES = {
+    "cfn-counts": "cfn_counts",
+    "vmi-vs-bbe": "vmi_vs_bbe",
+    "doie-coverage": "doie_coverage",
+    "fitted-q": "fitted_q",
+}
+
+
+def names() -> list[str]:
+    """The experiment names, in the order of the thesis."""
+    return list(EXPERIMENT_MODULES)
+
+
+def _load_all() -> None:
+    for mod in EXPERIMENT_MODULES.values():
+        try:
+            importlib.import_module(f"{__name__}.{mod}")
+        except ModuleNotFoundError as exc:
+            if exc.name != f"{__name__}.{mod}":
+                raise

@@ -1,0 +1,201 @@
+r"""The ``doie-coverage`` validation run (thesis Figures 5.3 and 5.5, at small scale): coverage
+of the point maze over episodes per method, and coverage and cover size over the cover radius.
+
+The figure is a function of the stored records (:mod:`deep.validate.doie_coverage`): those of
+``results/validate/doie-coverage/full`` when its ``summary.json`` exists, else ``.../quick``,
+else a fresh ``quick`` run in memory (about half a CPU-minute; needs torch).
+"""
+
+from __future__ import annotations
+
+import json
+import os
+from dataclasses import dataclass
+from pathlib import Path
+from typing import TYPE_CHECKING, Any
+
+import numpy as np
+
+from ._common import new_figure, readonly
+
+if TYPE_CHECKING:  # pragma: no cover
+    from matplotlib.figure import Figure
+
+__all__ = [
+    "ValidateDoieCoverageData",
+    "validate_doie_coverage_data",
+    "plot_validate_doie_coverage",
+]
+
+NAME = "doie-coverage"
+METHOD_STYLE = {
+    "egreedy": {"color": "0.45", "label": r"$\epsilon$-greedy"},
+    "bbe": {"color": "tab:orange", "label": "BBE, count bonus"},
+    "doie": {"color": "tab:blue", "label": "DOIE, knownness"},
+}
+
+
+@dataclass(frozen=True, eq=False)
+class ValidateDoieCoverageData:
+    r"""Coverage curves and the radius sweep of one ``doie-coverage`` profile.
+
+    Attributes
+    ----------
+    source : str
+        Where the records came from (a directory, or ``"quick run (not stored)"``).
+    profile : str
+    seeds : int
+    episodes : (K,) ndarray
+        ``1..K`` (float64, as every array of the record).
+    methods : tuple of str
+        ``egreedy``, ``bbe``, ``doie`` (DOIE at the smallest radius).
+    coverage_mean, coverage_se : dict of str -> (K,) ndarray
+        Fraction of the open cells of the 40 x 40 grid visited by episode ``k``, mean and
+        standard error over seeds, per method.
+    eps : (E,) ndarray
+        The cover radii of the sweep.
+    eps_coverage_mean, eps_coverage_se : (E,) ndarray
+        Coverage after ``K`` episodes per radius.
+    cover_size_mean, cover_size_se : (E,) ndarray
+        Covering-set size after ``K`` episodes per radius.
+    verdicts : tuple of dict
+        The experiment's verdicts (:func:`deep.validate.doie_coverage.summarize`).
+    """
+
+    source: str
+    profile: str
+    seeds: int
+    episodes: np.ndarray
+    methods: tuple[str, ...]
+    coverage_mean: dict[str, np.ndarray]
+    coverage_se: dict[str, np.ndarray]
+    eps: np.ndarray
+    eps_coverage_mean: np.ndarray
+    eps_coverage_se: np.ndarray
+    cover_size_mean: np.ndarray
+    cover_size_se: np.ndarray
+    verdicts: tuple[dict[str, Any], ...]
+
+
+def _load(root: Path) -> tuple[list[dict[str, Any]], str, int, str] | None:
+    """The records under ``root``: a run directory itself (it holds ``summary.json``, as
+    ``simlemma validate --out`` writes), else its ``full``, then its ``quick`` profile."""
+    from deep.validate.base import get
+
+    exp = get(NAME)
+    here = (root / "summary.json").is_file()
+    for d in [root] if here else [root / "full", root / "quick"]:
+        summary = d / "summary.json"
+        if summary.is_file():
+            meta = json.loads(summary.read_text())
+            profile, seeds = meta.get("profile", d.name), int(meta["seeds"])
+            records = [json.loads((d / "records" / f"{c['id']}.json").read_text())
+                       for c in exp.configs(profile, seeds)]  # fmt: skip
+            return records, profile, seeds, str(d)
+    return None
+
+
+def _mean_se(a: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    se = a.std(axis=0, ddof=1) / np.sqrt(a.shape[0]) if a.shape[0] > 1 else np.zeros(a.shape[1:])
+    return a.mean(axis=0), se
+
+
+def validate_doie_coverage_data(
+    root: str | os.PathLike[str] | None = None,
+) -> ValidateDoieCoverageData:
+    """Load (or, with nothing stored under ``root``, compute the ``quick`` profile of) the
+    ``doie-coverage`` records and reduce them to the figure's curves. ``root`` is a run
+    directory or the experiment's results directory (default
+    ``$SIMLEMMA_RESULTS/validate/doie-coverage``).
+
+    Returns
+    -------
+    ValidateDoieCoverageData
+    """
+    from deep.validate import doie_coverage as dc
+
+    if root is None:
+        from deep.validate.runner import default_out
+
+        root = default_out(NAME, "full").parent
+    loaded = _load(Path(root))
+    if loaded is None:
+        from deep.validate.runner import validate
+
+        res = validate(NAME, "quick", jobs=min(2, os.cpu_count() or 1))  # stored: reused
+        records, profile, seeds = res.records, "quick", res.summary["seeds"]
+        source = "quick run (not stored)"
+    else:
+        records, profile, seeds, source = loaded
+    summary = dc.summarize(records, profile)
+    k = summary["measured"]["episodes"]
+
+    def coverage(rs: list[dict[str, Any]]) -> np.ndarray:
+        return np.array([[dc._coverage_at(r, i) for i in range(1, k + 1)] for r in rs])
+
+    def arm(method: str, eps: float | None) -> list[dict[str, Any]]:
+        return [r for r in records
+                if r["config"]["method"] == method and r["config"]["eps"] == eps]  # fmt: skip
+
+    cov_mean, cov_se = {}, {}
+    for method in dc.METHODS:
+        m, s = _mean_se(coverage(arm(method, dc.DOIE_EPS if method == "doie" else None)))
+        cov_mean[method], cov_se[method] = readonly(m), readonly(s)
+    eps = sorted({r["config"]["eps"] for r in records if r["config"]["method"] == "doie"})
+    ecov = [_mean_se(coverage(arm("doie", e))[:, -1:]) for e in eps]
+    size = [_mean_se(np.array([[dc._at(r, "cover_sizes", k)] for r in arm("doie", e)]))
+            for e in eps]  # fmt: skip
+    return ValidateDoieCoverageData(
+        source=source, profile=profile, seeds=int(seeds),
+        episodes=readonly(np.arange(1, k + 1)), methods=tuple(dc.METHODS),
+        coverage_mean=cov_mean, coverage_se=cov_se, eps=readonly(eps),
+        eps_coverage_mean=readonly([m[0] for m, _ in ecov]),
+        eps_coverage_se=readonly([s[0] for _, s in ecov]),
+        cover_size_mean=readonly([m[0] for m, _ in size]),
+        cover_size_se=readonly([s[0] for _, s in size]),
+        verdicts=tuple(summary["verdicts"]),
+    )  # fmt: skip
+
+
+def plot_validate_doie_coverage(data: ValidateDoieCoverageData) -> Figure:
+    """Left (Figure 5.3 analogue): coverage of the maze's 40 x 40 grid over episodes, mean and
+    standard error over seeds, per method. Right (Figure 5.5 analogue): DOIE's coverage after
+    the last episode (left axis) and its covering-set size (right axis, log: a knownness
+    query's cost is proportional to it) over the cover radius. Titles carry the verdicts."""
+    fig, (left, right) = new_figure(11.0, 4.4)
+    x = data.episodes
+    for m in data.methods:
+        style = METHOD_STYLE.get(m, {"color": None, "label": m})
+        mean, se = data.coverage_mean[m], data.coverage_se[m]
+        left.plot(x, mean, color=style["color"], label=style["label"])
+        left.fill_between(x, mean - se, mean + se, color=style["color"], alpha=0.2, linewidth=0)
+    left.set_xlim(1, x[-1])
+    left.set_ylim(0.0, 1.0)
+    left.set_xlabel("episode")
+    left.set_ylabel("fraction of the 40x40 cells visited")
+    first = data.verdicts[0]["verdict"] if data.verdicts else ""
+    left.set_title(f"coverage over episodes (Fig. 5.3)\n(1) {first}", fontsize="medium")
+    left.legend(loc="lower right", fontsize="small")
+
+    e, k = data.eps, int(x[-1])
+    right.errorbar(e, data.eps_coverage_mean, yerr=data.eps_coverage_se, color="tab:blue",
+                   marker="o", capsize=3, label=f"coverage after {k} episodes")  # fmt: skip
+    right.set_xscale("log")
+    right.set_ylim(0.0, 1.0)
+    right.set_xlabel(r"cover radius $\epsilon$ ($d_0 = 0.1$)")
+    right.set_ylabel("coverage", color="tab:blue")
+    twin = right.twinx()
+    twin.errorbar(e, data.cover_size_mean, yerr=data.cover_size_se, color="tab:green",
+                  marker="s", linestyle="--", capsize=3, label="cover size")  # fmt: skip
+    twin.set_yscale("log")
+    twin.set_ylabel(r"covering-set size $|\hat X|$", color="tab:green")
+    rest = [f"({tag}) {d['verdict']}"
+            for tag, d in zip(("2a", "2b"), data.verdicts[1:3], strict=True)]
+    right.set_title("\n".join(["radius sweep (Fig. 5.5)", *rest]), fontsize="medium")
+    handles = right.get_legend_handles_labels()
+    thandles = twin.get_legend_handles_labels()
+    right.legend(handles[0] + thandles[0], handles[1] + thandles[1], loc="lower left",
+                 fontsize="small")  # fmt: skip
+    fig.suptitle(f"doie-coverage, {data.profile} profile, {data.seeds} seed(s): {data.source}",
+                 fontsize="small")  # fmt: skip
+    return fig

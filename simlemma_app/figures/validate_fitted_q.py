@@ -1,0 +1,157 @@
+r"""The ``fitted-q`` validation experiment (:mod:`deep.validate.fitted_q`): the network's
+``Q`` against the tabular fixed point of the same rule, and the distance over the FQI rounds.
+
+The figure is a function of the experiment's stored records (bsuite's habit): the full
+profile's if ``results/validate/fitted-q/full/summary.json`` exists, else the quick one's,
+else a quick run computed on the spot (not written).
+"""
+
+from __future__ import annotations
+
+import json
+import os
+from dataclasses import dataclass
+from pathlib import Path
+from typing import TYPE_CHECKING, Any
+
+import numpy as np
+
+from ._common import REFERENCE_STYLE, readonly
+
+if TYPE_CHECKING:  # pragma: no cover
+    from matplotlib.figure import Figure
+
+__all__ = [
+    "ValidateFittedQData",
+    "validate_fitted_q_data",
+    "plot_validate_fitted_q",
+]
+
+#: Colour of each rule (the verdict order of the experiment).
+RULE_COLORS = {"plain": "0.3", "bbe": "tab:red", "vmi": "tab:blue", "doie": "tab:green"}
+
+
+@dataclass(frozen=True, eq=False)
+class ValidateFittedQData:
+    r"""Every run's network and tabular values and its distance curve, in units of V_MAX.
+
+    Attributes
+    ----------
+    source : str
+        Where the records came from: ``"full"``, ``"quick"`` (stored) or ``"computed"``.
+    ids, rules : tuple of str
+        Each run's id and rule, in record order.
+    q_network, q_tabular : tuple of (S * A,) ndarray
+        ``Q / V_MAX`` of each run's network after training and of the tabular fixed point.
+    curves : tuple of (K,) ndarray
+        ``||Q_net - Q_tab||_inf / V_MAX`` after each FQI round.
+    criterion : float
+        The experiment's pass threshold on the final distance.
+    verdicts : tuple of dict
+        The summary's verdicts (claim, verdict, numbers), as stored or computed.
+    """
+
+    source: str
+    ids: tuple[str, ...]
+    rules: tuple[str, ...]
+    q_network: tuple[np.ndarray, ...]
+    q_tabular: tuple[np.ndarray, ...]
+    curves: tuple[np.ndarray, ...]
+    criterion: float
+    verdicts: tuple[dict[str, Any], ...]
+
+
+def _stored(root: Path) -> tuple[str, list[dict[str, Any]], dict[str, Any]] | None:
+    """A run directory itself (it holds ``summary.json``, as ``simlemma validate --out``
+    writes), else ``root``'s ``full``, then ``quick`` profile."""
+    here = (root / "summary.json").exists()
+    for profile, out in ([(root.name, root)] if here else
+                         [("full", root / "full"), ("quick", root / "quick")]):  # fmt: skip
+        if (out / "summary.json").exists():
+            summary = json.loads((out / "summary.json").read_text())
+            records = [json.loads(p.read_text()) for p in sorted((out / "records").glob("*.json"))]
+            return profile, records, summary
+    return None
+
+
+def validate_fitted_q_data(root: str | os.PathLike[str] | None = None) -> ValidateFittedQData:
+    """Load the ``fitted-q`` records under ``root`` (a run directory, else ``<root>/full`` if
+    its ``summary.json`` exists, else ``<root>/quick``; default the experiment's results
+    directory), or run the quick profile without writing
+    (:func:`deep.validate.runner.validate`).
+
+    Returns
+    -------
+    ValidateFittedQData
+    """
+    from deep.validate.fitted_q import CRITERION
+    from deep.validate.runner import default_out
+
+    if root is None:  # $SIMLEMMA_RESULTS/validate/fitted-q
+        root = default_out("fitted-q", "full").parent
+    found = _stored(Path(root))
+    if found is None:
+        from deep.validate.runner import validate
+
+        result = validate("fitted-q", "quick", jobs=min(2, os.cpu_count() or 1))  # stored: reused
+        source, records, summary = "computed", result.records, result.summary
+    else:
+        source, records, summary = found
+    if not records:
+        raise ValueError(f"no fitted-q records found under {str(root)!r} ({source} profile)")
+    return ValidateFittedQData(
+        source=source,
+        ids=tuple(r["config"]["id"] for r in records),
+        rules=tuple(r["config"]["rule"] for r in records),
+        q_network=tuple(readonly(np.ravel(r["q_network"]) / r["v_max"]) for r in records),
+        q_tabular=tuple(readonly(np.ravel(r["q_tabular"]) / r["v_max"]) for r in records),
+        curves=tuple(readonly(r["sup_over_v_max_curve"]) for r in records),
+        criterion=float(CRITERION),
+        verdicts=tuple(summary.get("verdicts", [])),
+    )
+
+
+def plot_validate_fitted_q(data: ValidateFittedQData) -> Figure:
+    r"""Left: every pair's network ``Q / V_MAX`` against the tabular fixed point of the same
+    rule, one colour per rule, with the identity line (the tabular answer) and ``V_MAX``.
+    Right: :math:`\|Q_\theta - Q_{tab}\|_\infty / V_{MAX}` after each FQI round, every run,
+    with the pass criterion."""
+    from ._common import new_figure
+
+    fig, (left, right) = new_figure(11.0, 4.6)
+    seen: set[str] = set()
+    lo, hi = 0.0, 1.0
+    order = list(RULE_COLORS) + sorted(set(data.rules) - set(RULE_COLORS))
+    runs = sorted(range(len(data.ids)), key=lambda i: order.index(data.rules[i]))
+    for i in runs:  # grouped by rule, in the verdicts' order
+        rule, qn, qt, curve = data.rules[i], data.q_network[i], data.q_tabular[i], data.curves[i]
+        color = RULE_COLORS.get(rule, "tab:purple")
+        label = None if rule in seen else rule
+        seen.add(rule)
+        left.plot(qt, qn, linestyle="none", marker="o", markersize=3, alpha=0.6, color=color,
+                  label=label)  # fmt: skip
+        lo = min(lo, float(qt.min()), float(qn.min()))
+        hi = max(hi, float(qt.max()), float(qn.max()))
+        rounds = np.arange(1, len(curve) + 1)
+        right.plot(rounds, np.maximum(curve, 1e-12), color=color, linewidth=0.8, alpha=0.7,
+                   label=label)  # fmt: skip
+    pad = 0.03 * (hi - lo)
+    ends = [lo - pad, hi + pad]
+    left.plot(ends, ends, color="black", linewidth=1.0, label="tabular fixed point (identity)")
+    left.axhline(1.0, label=r"$V_{MAX}$", **REFERENCE_STYLE)
+    left.axvline(1.0, **REFERENCE_STYLE)
+    left.set_xlim(*ends)
+    left.set_ylim(*ends)
+    left.set_xlabel(r"tabular $Q(s, a) / V_{MAX}$ (same rule, empirical model)")
+    left.set_ylabel(r"network $Q_\theta(s, a) / V_{MAX}$ after FQI")
+    left.set_title(f"every pair of {len(data.ids)} runs ({data.source} profile)")
+    left.legend(loc="upper left", fontsize="small")
+
+    right.axhline(data.criterion, color="black", linestyle="--", linewidth=1.0,
+                  label=f"criterion {data.criterion:g}")  # fmt: skip
+    right.set_yscale("log")
+    right.set_xlabel("FQI round (target-network update)")
+    right.set_ylabel(r"$\|Q_\theta - Q_{tab}\|_\infty / V_{MAX}$")
+    right.set_title("distance to the tabular fixed point")
+    right.legend(loc="upper right", fontsize="small")
+    return fig

@@ -1,0 +1,238 @@
+"""One resumable sweep runner for every sweep of the package (``simlemma explore``, ``simlemma
+validate``): local processes through joblib, or a ``dask.distributed`` cluster, unchanged.
+
+A sweep is a list of tasks ``(name, config)`` and one pure function ``fn(config) -> record`` (a
+JSON-ready dict; the same configuration always gives the same record), or ``fn(config) ->
+(record, timing)`` when it also measures wall-clock time: the timing (a dict) is returned
+beside the records, never written into them, so records stay byte-identical. :func:`run_sweep`
+
+* loads the finished records of ``out/<name>.json`` whose stored configuration equals the
+  requested one (a different one is an error: another sweep's directory), so a killed sweep
+  resumes where it stopped;
+* runs the others through ``backend``: ``"loky"`` (joblib's local processes, ``jobs`` of them;
+  ``jobs=1`` runs in this process) or ``"dask"`` (the ``Client`` given, or one connected to
+  ``scheduler``, or the current one; ``jobs`` is then the cluster's business);
+* writes each record from *this* process as it arrives (so workers on other machines need no
+  access to ``out``), atomically (a temporary file in the same directory, then ``os.replace``),
+  as canonical JSON (sorted keys, one-space indent, a final newline), with the mode the
+  user's umask gives;
+* returns the records in task order, whatever order they finished in.
+
+A killed and resumed sweep therefore ends with the same bytes as an uninterrupted one, and a
+local run and a cluster run write the same records.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import tempfile
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+__all__ = ["BACKENDS", "SweepOutcome", "canonical_json", "run_sweep", "write_atomic"]
+
+BACKENDS = ("loky", "dask")
+
+
+def canonical_json(data: Any) -> str:
+    """``data`` as the sweep's canonical JSON text (sorted keys, indent 1, final newline)."""
+    return json.dumps(data, indent=1, sort_keys=True, allow_nan=True) + "\n"
+
+
+def write_atomic(path: str | os.PathLike[str], text: str) -> None:
+    """Write ``text`` to ``path`` atomically (temporary file beside it, fsync, ``os.replace``);
+    the file gets the mode ``0o666`` minus the user's umask, as ``open`` would give it."""
+    path = Path(path)
+    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
+    try:
+        with os.fdopen(fd, "w") as f:
+            f.write(text)
+            f.flush()
+            os.fsync(f.fileno())
+        umask = os.umask(0)
+        os.umask(umask)
+        os.chmod(tmp, 0o666 & ~umask)
+        os.replace(tmp, path)
+    except BaseException:
+        if os.path.exists(tmp):
+            os.unlink(tmp)
+        raise
+
+
+@dataclass(frozen=True, eq=False)
+class SweepOutcome:
+    """The records of a sweep in task order, how many were run or loaded, and the timings of
+    the runs computed now (task name -> timing dict, for functions that return one)."""
+
+    records: list[dict[str, Any]]
+    ran: int
+    loaded: int
+    timings: dict[str, dict[str, Any]]
+
+
+def _check_tasks(tasks: Sequence[tuple[str, dict[str, Any]]]) -> list[tuple[str, dict]]:
+    out = []
+    seen: set[str] = set()
+    for i, task in enumerate(tasks):
+        if not (isinstance(task, tuple) and len(task) == 2):
+            raise ValueError(f"tasks[{i}] must be a (name, config) pair, got {task!r}")
+        name, config = task
+        if not isinstance(name, str) or not name or "/" in name or name.startswith("."):
+            raise ValueError(f"tasks[{i}] name = {name!r} must be a non-empty file name")
+        if name in seen:
+            raise ValueError(f"tasks[{i}] name = {name!r} is repeated")
+        if not isinstance(config, dict):
+            raise ValueError(f"tasks[{i}] config must be a dict, got {type(config).__name__}")
+        seen.add(name)
+        out.append((name, config))
+    return out
+
+
+def _load(path: Path, config: dict[str, Any], config_key: str) -> dict[str, Any] | None:
+    if not path.exists():
+        return None
+    try:
+        record = json.loads(path.read_text())
+    except (OSError, ValueError) as exc:
+        raise ValueError(f"{path} is not a readable JSON record: {exc}") from exc
+    if not isinstance(record, dict) or config_key not in record:
+        raise ValueError(f"{path} is not a sweep record (no {config_key!r} field)")
+    # compare through JSON, as the record was stored (tuples become lists)
+    wanted = json.loads(canonical_json(config))
+    if record[config_key] != wanted:
+        old = record[config_key] if isinstance(record[config_key], dict) else {}
+        diff = sorted(k for k in set(wanted) | set(old) if wanted.get(k) != old.get(k))
+        raise ValueError(
+            f"{path} holds a run with a different configuration (differs in {diff}); use "
+            "another output directory or delete it"
+        )
+    return record
+
+
+def _dask_client(client: Any, scheduler: str | None) -> tuple[Any, bool]:
+    """The client to submit to, and whether this call created it (then it closes it)."""
+    try:
+        from dask.distributed import Client, get_client
+    except ImportError as exc:  # pragma: no cover - dask is a test dependency
+        raise ModuleNotFoundError(
+            "backend='dask' needs dask.distributed: pip install 'simlemma[dask]'"
+        ) from exc
+    if client is not None:
+        return client, False
+    if scheduler is not None:
+        return Client(scheduler), True
+    try:
+        return get_client(), False
+    except ValueError as exc:
+        raise ValueError(
+            "backend='dask' needs a cluster: give scheduler='tcp://HOST:PORT' or client=, or "
+            "start a dask.distributed Client first"
+        ) from exc
+
+
+def run_sweep(
+    fn: Callable[[dict[str, Any]], Any],
+    tasks: Sequence[tuple[str, dict[str, Any]]],
+    *,
+    out: str | os.PathLike[str] | None = None,
+    jobs: int = 1,
+    backend: str = "loky",
+    scheduler: str | None = None,
+    client: Any = None,
+    progress: Callable[[int, int], None] | None = None,
+    config_key: str = "config",
+) -> SweepOutcome:
+    """Run ``fn(config)`` for every task not already finished in ``out``; see the module.
+
+    Parameters
+    ----------
+    fn : callable
+        A module-level function (it is pickled to the workers) returning a JSON-ready dict
+        whose ``config_key`` field is the configuration it ran, or ``(record, timing)``.
+    tasks : sequence of (name, config)
+        ``name`` is the record's file name without ``.json``; names are unique.
+    out : path, optional
+        The record directory (created); without it nothing is read or written.
+    jobs : int
+        Local worker processes for ``backend="loky"`` (``-1``: every core; 1: this process).
+    backend : {"loky", "dask"}
+    scheduler : str, optional
+        A dask scheduler address (``tcp://host:8786``) to connect to (``backend="dask"``).
+    client : dask.distributed.Client, optional
+        An existing client (``backend="dask"``; it is not closed afterwards).
+    progress : callable ``(done, total)``, optional
+        Called after each finished task (loaded ones count as done at the start).
+    """
+    tasks = _check_tasks(tasks)
+    if backend not in BACKENDS:
+        raise ValueError(f"backend = {backend!r} is not one of {list(BACKENDS)}")
+    if isinstance(jobs, bool) or not isinstance(jobs, int) or jobs == 0 or jobs < -1:
+        raise ValueError(f"jobs = {jobs!r} must be a positive integer or -1")
+    if backend == "loky" and (scheduler is not None or client is not None):
+        raise ValueError("scheduler and client need backend='dask'")
+    out_dir = None if out is None else Path(out)
+    if out_dir is not None:
+        if out_dir.exists() and not out_dir.is_dir():
+            raise ValueError(f"out = {str(out_dir)!r} exists and is not a directory")
+        out_dir.mkdir(parents=True, exist_ok=True)
+
+    records: dict[str, dict[str, Any]] = {}
+    todo: list[tuple[str, dict[str, Any]]] = []
+    for name, config in tasks:
+        old = None if out_dir is None else _load(out_dir / f"{name}.json", config, config_key)
+        if old is None:
+            todo.append((name, config))
+        else:
+            records[name] = old
+    loaded = len(records)
+    total = len(tasks)
+    if progress is not None:
+        progress(loaded, total)
+
+    timings: dict[str, dict[str, Any]] = {}
+
+    def finish(name: str, result: Any) -> None:
+        record = result
+        if isinstance(result, tuple):
+            record, timings[name] = result
+        text = canonical_json(record)
+        records[name] = json.loads(text)  # what a resumed run would load
+        if out_dir is not None:
+            write_atomic(out_dir / f"{name}.json", text)
+        if progress is not None:
+            progress(len(records), total)
+
+    if todo:
+        if backend == "dask":
+            from dask.distributed import as_completed
+
+            c, owned = _dask_client(client, scheduler)
+            try:
+                futures = {c.submit(fn, config, pure=False): name for name, config in todo}
+                for fut in as_completed(list(futures)):
+                    finish(futures[fut], fut.result())
+            finally:
+                if owned:
+                    c.close()
+        elif jobs == 1 or len(todo) == 1:
+            for name, config in todo:
+                finish(name, fn(config))
+        else:
+            from joblib import Parallel, delayed
+
+            results = Parallel(n_jobs=jobs, return_as="generator_unordered")(
+                delayed(_named)(fn, name, config) for name, config in todo
+            )
+            for name, record in results:
+                finish(name, record)
+    return SweepOutcome(records=[records[n] for n, _ in tasks], ran=len(todo), loaded=loaded,
+                        timings=timings)
+
+
+def _named(
+    fn: Callable[[dict[str, Any]], Any], name: str, config: dict[str, Any]
+) -> tuple[str, Any]:
+    return name, fn(config)

@@ -1,0 +1,170 @@
+"""``simlemma validate`` and the vmi-vs-bbe experiment: verdicts computed from records, a
+resumed run ends with the same bytes, bad input is one line."""
+
+from __future__ import annotations
+
+import json
+
+import pytest
+
+pytest.importorskip("torch")
+
+from deep.validate import base, names, vmi_vs_bbe  # noqa: E402
+from deep.validate.runner import validate  # noqa: E402
+from simlemma_app.cli import main  # noqa: E402
+
+TINY = {"n": 4, "steps": 150, "kappas": [0.1, 10.0]}
+
+
+@pytest.fixture
+def tiny(monkeypatch):
+    monkeypatch.setitem(vmi_vs_bbe.PROFILE_SETTINGS, "quick", TINY)
+    monkeypatch.setitem(vmi_vs_bbe.NOVELTY, "cfn", {"hidden": [8], "lr": 1e-3, "batch_size": 8})
+
+
+def test_every_experiment_is_registered_with_its_claim():
+    assert names() == ["cfn-counts", "vmi-vs-bbe", "doie-coverage", "fitted-q"]
+    for name in names():
+        exp = base.get(name)
+        assert exp.claim and exp.criterion and exp.fairness
+        ids = [c["id"] for c in exp.configs("quick", 2)]
+        assert len(ids) == len(set(ids))
+
+
+def test_the_kappa_sweep_spans_at_least_two_decades():
+    for profile in base.PROFILES:
+        k = vmi_vs_bbe.PROFILE_SETTINGS[profile]["kappas"]
+        assert max(k) / min(k) >= 100
+
+
+def _record(novelty, rule, clip, kappa, ret, max_q):
+    return {"config": {"novelty": novelty, "rule": rule, "clip": clip, "kappa": kappa,
+                       "seed": 0}, "mean_return": ret, "max_q_over_v_max": max_q,
+            "episode_returns": [ret], "bonus_mean": 0.1}  # fmt: skip
+
+
+def _synthetic(vmi_collapse_at: float) -> list[dict]:
+    """BBE collapses above kappa 1; VMI above ``vmi_collapse_at``."""
+    recs = []
+    for nov in vmi_vs_bbe.NOVELTY:
+        for clip in (False, True):
+            for k in (0.1, 1.0, 10.0, 100.0):
+                recs.append(_record(nov, "bbe", clip, k, 1.0 if k <= 1 else 0.1, 2.0 * k))
+                recs.append(_record(nov, "vmi", clip, k, 1.0 if k <= vmi_collapse_at else 0.1,
+                                    0.9))  # fmt: skip
+    return recs
+
+
+def test_verdicts_are_computed_from_the_records_either_way():
+    good = vmi_vs_bbe.summarize(_synthetic(10.0), "quick")["verdicts"]
+    bad = vmi_vs_bbe.summarize(_synthetic(1.0), "quick")["verdicts"]
+    robust = [v for v in good if "10x" in v["claim"]]
+    assert robust and all(v["verdict"] == base.REPRODUCED for v in robust)
+    assert robust[0]["numbers"]["ratio"] == 10.0
+    robust_bad = [v for v in bad if "10x" in v["claim"]]
+    assert all(v["verdict"] == base.NOT_REPRODUCED for v in robust_bad)
+    bounded = [v for v in good if "at most V_MAX" in v["claim"]]
+    assert bounded and all(v["passed"] for v in bounded)
+
+
+def test_kappa_half_is_the_largest_scale_keeping_half_the_best():
+    assert vmi_vs_bbe.kappa_half({0.1: 1.0, 1.0: 2.0, 10.0: 1.1, 100.0: 0.2}) == (10.0, 2.0)
+    assert vmi_vs_bbe.kappa_half({0.1: 0.0, 1.0: -1.0}) == (None, 0.0)
+
+
+def test_a_resumed_validation_ends_with_the_same_bytes(tiny, tmp_path):
+    full = validate("vmi-vs-bbe", "quick", out=tmp_path / "full")
+    part = tmp_path / "part"
+    validate("vmi-vs-bbe", "quick", out=part)
+    killed = sorted((part / "records").glob("*.json"))[::2]
+    for p in killed:  # as if killed before these were written
+        p.unlink()
+    again = validate("vmi-vs-bbe", "quick", out=part)
+    assert again.ran == len(killed) and again.loaded == full.ran - len(killed)
+
+    def tree(d):
+        return {str(p.relative_to(d)): p.read_bytes() for p in sorted(d.rglob("*"))
+                if p.is_file() and p.name != ".lock"}  # fmt: skip
+
+    assert tree(part) == tree(tmp_path / "full")
+    assert json.loads((part / "summary.json").read_text())["verdicts"]
+
+
+def test_the_command_prints_verdicts_and_writes_records_summary_csv_and_figure(
+    tiny, tmp_path, capsys
+):
+    out = tmp_path / "v"
+    assert main(["validate", "vmi-vs-bbe", "--out", str(out), "--no-progress"]) == 0
+    text = capsys.readouterr().out
+    assert "REPRODUCED AT SMALL SCALE" in text and "criterion:" in text and "measured:" in text
+    for f in ("summary.json", "vmi-vs-bbe.csv", "vmi-vs-bbe.png"):
+        assert (out / f).is_file()
+    assert main(["validate", "vmi-vs-bbe", "--out", str(out), "--no-progress",
+                 "--no-figure"]) == 0  # fmt: skip
+    assert "0 run(s) computed" in capsys.readouterr().out
+
+
+@pytest.mark.parametrize(
+    "argv, needle",
+    [
+        (["validate", "nothing"], "NAME"),
+        (["validate", "vmi-vs-bbe", "--seeds", "0"], "--seeds"),
+        (["validate", "vmi-vs-bbe", "--seeds", "1e400"], "--seeds"),
+        (["validate", "vmi-vs-bbe", "--jobs", "0"], "--jobs"),
+        (["validate", "vmi-vs-bbe", "--profile", "huge"], "--profile"),
+        (["validate", "vmi-vs-bbe", "--scheduler", "tcp://x:1"], "--scheduler"),
+    ],
+)
+def test_bad_input_is_one_line_and_exit_2(argv, needle, capsys):
+    try:
+        code = main([*argv, "--no-progress"])
+    except SystemExit as exc:
+        code = exc.code
+    err = capsys.readouterr().err
+    assert code == 2 and needle in err.strip().splitlines()[-1] and "Traceback" not in err
+
+
+def test_an_out_path_that_is_a_file_is_refused(tmp_path, capsys):
+    f = tmp_path / "file"
+    f.write_text("")
+    assert main(["validate", "vmi-vs-bbe", "--out", str(f), "--no-progress"]) == 2
+    assert "out" in capsys.readouterr().err
+
+
+def test_a_measured_claim_earns_either_status_and_neither_is_a_failure(monkeypatch):
+    from proofs_check.ledger import REGISTRY, Evidence, Status, all_claims
+    from proofs_check.runner import run_ledger
+
+    all_claims()
+    c = REGISTRY["fig-6.1-robust"]
+    assert c.measured
+    for reproduced, status in ((True, Status.REPRODUCED), (False, Status.NOT_REPRODUCED),
+                               (None, Status.NOT_CHECKABLE)):  # fmt: skip
+        def fake(profile, reproduced=reproduced):
+            return Evidence(kind="measurement", passed=True, summary="synthetic",
+                            details={"reproduced": reproduced})  # fmt: skip
+
+        monkeypatch.setattr(c, "checks", [("fake", fake)])
+        res = run_ledger("quick", only=[c.id]).claims[0]
+        assert res.status == status.value and res.ok and not run_ledger(
+            "quick", only=[c.id]).failed
+
+
+def test_the_paper_has_a_section_for_the_measured_claims(monkeypatch):
+    from proofs_check.ledger import REGISTRY, Evidence, all_claims
+    from proofs_check.runner import run_ledger
+    from simlemma_app.paper import report_latex, report_markdown
+
+    all_claims()
+    c = REGISTRY["fig-6.1-robust"]
+
+    def fake(profile):
+        return Evidence(kind="measurement", passed=True, summary="vmi-vs-bbe: ratio 100",
+                        details={"reproduced": True})  # fmt: skip
+
+    monkeypatch.setattr(c, "checks", [("fake", fake)])
+    res = run_ledger("quick", only=[c.id])
+    md = report_markdown(res)
+    assert "## The deep claims, measured at small scale" in md
+    assert "`fig-6.1-robust`" in md.split("## The deep claims")[1]
+    assert "The deep claims, measured at small scale" in report_latex(res)
