@@ -2,9 +2,16 @@
 
 from __future__ import annotations
 
+import dataclasses
+import hashlib
+import json
+import os
 import time
 from dataclasses import dataclass, field
+from pathlib import Path
 from typing import Any
+
+from tabular.sweep import write_atomic
 
 from .ledger import (
     MEASURED_STATUSES,
@@ -17,7 +24,8 @@ from .ledger import (
     run_check,
 )
 
-__all__ = ["ClaimResult", "LedgerResult", "run_ledger", "FAILED", "NO_CHECK"]
+__all__ = ["ClaimResult", "LedgerResult", "run_ledger", "FAILED", "NO_CHECK", "code_fingerprint",
+           "default_store"]
 
 #: Reported status of a claim one of whose checks did not pass.
 FAILED = "check failed"
@@ -65,7 +73,6 @@ class LedgerResult:
     def to_dict(self) -> dict[str, Any]:
         return {
             "profile": self.profile,
-            "seconds": self.seconds,
             "counts": self.counts(),
             "claims": [c.to_dict() for c in self.claims],
         }
@@ -92,6 +99,51 @@ def _claimed(c: Claim, earned: str) -> str:
     return Status(c.status).value
 
 
+def code_fingerprint() -> str:
+    """A hash of the source of every package the ledger's checks run (``tabular``,
+    ``simlemma``, ``deep``, ``proofs_check``): stored evidence is reused only by the same
+    code."""
+    root = Path(__file__).resolve().parents[1]
+    h = hashlib.sha256()
+    for pkg in ("tabular", "simlemma", "deep", "proofs_check"):
+        for path in sorted((root / pkg).rglob("*.py")):
+            h.update(str(path.relative_to(root)).encode())
+            h.update(path.read_bytes())
+    return h.hexdigest()[:16]
+
+
+def default_store(profile: Profile) -> Path:
+    """Where :func:`run_ledger` keeps finished checks of ``profile`` for this code:
+    ``$SIMLEMMA_RESULTS/ledger/<profile>-<code fingerprint>`` (``results/`` by default)."""
+    base = Path(os.environ.get("SIMLEMMA_RESULTS") or "results")
+    seed = "" if profile == PROFILES.get(profile.name) else f"-{_profile_key(profile)}"
+    return base / "ledger" / f"{profile.name}{seed}-{code_fingerprint()}"
+
+
+def _profile_key(profile: Profile) -> str:
+    text = json.dumps(dataclasses.asdict(profile), sort_keys=True)
+    return hashlib.sha256(text.encode()).hexdigest()[:8]
+
+
+def _stored_check(cid: str, name: str, prof: Profile, store: str | None) -> dict[str, Any]:
+    """:func:`run_check`, through the store: a finished check's evidence is read back, a new
+    one written atomically as soon as it is computed (so a killed run loses only the checks in
+    flight)."""
+    if store is None:
+        return run_check(cid, name, prof)
+    path = Path(store) / f"{cid}__{name}.json"
+    if path.is_file():
+        try:
+            return json.loads(path.read_text())
+        except ValueError:
+            pass  # a damaged file (not written by us atomically): recompute it
+    ev = run_check(cid, name, prof)
+    # as --json reports it (numpy scalars and the like by str); the same text read back
+    text = json.dumps(ev, indent=1, sort_keys=True, default=str) + "\n"
+    write_atomic(path, text)
+    return json.loads(text)
+
+
 def run_ledger(
     profile: str | Profile = "quick",
     *,
@@ -99,6 +151,7 @@ def run_ledger(
     jobs: int = 1,
     backend: str = "loky",
     progress: bool = False,
+    store: str | os.PathLike[str] | None = None,
 ) -> LedgerResult:
     """Run the checks of every claim (or of ``only``) under ``profile``.
 
@@ -114,12 +167,20 @@ def run_ledger(
         (needs ``dask.distributed`` and an active ``Client``; for users who outgrow one machine).
     progress : bool
         Show a tqdm progress bar.
+    store : path, optional
+        A directory keeping each finished check's evidence (see :func:`default_store`): a
+        rerun reads them back instead of recomputing, so a killed run resumes, and ends with
+        the same evidence, bit for bit, as an uninterrupted one (the evidence is stored as
+        the JSON it is reported as).
     """
     prof = PROFILES[profile] if isinstance(profile, str) else profile
     if isinstance(profile, str) and profile not in PROFILES:
         raise ValueError(f"profile = {profile!r} must be one of {sorted(PROFILES)}")
     claims = all_claims() if only is None else [get(i) for i in only]
     tasks = [(c.id, name) for c in claims for name, _ in c.checks]
+    store_dir = None if store is None else str(Path(store))
+    if store_dir is not None:
+        Path(store_dir).mkdir(parents=True, exist_ok=True)
     t0 = time.perf_counter()
     if jobs == 1:
         it = tasks
@@ -127,7 +188,7 @@ def run_ledger(
             from tqdm import tqdm
 
             it = tqdm(tasks, desc=f"simlemma check ({prof.name})", unit="check")
-        results = [run_check(cid, name, prof) for cid, name in it]
+        results = [_stored_check(cid, name, prof, store_dir) for cid, name in it]
     else:
         from joblib import Parallel, delayed, parallel_backend
 
@@ -147,7 +208,7 @@ def run_ledger(
                 ) from exc
         with parallel_backend(backend, n_jobs=jobs):
             results = Parallel(verbose=0)(
-                delayed(run_check)(cid, name, prof) for cid, name in tasks
+                delayed(_stored_check)(cid, name, prof, store_dir) for cid, name in tasks
             )
     by_claim: dict[str, list[dict[str, Any]]] = {}
     for r in results:

@@ -12,10 +12,12 @@ import importlib
 import importlib.util
 import itertools
 import json
+import math
+import os
 import sys
 from collections.abc import Callable, Sequence
 from pathlib import Path
-from typing import Any
+from typing import Any, NoReturn
 
 import numpy as np
 
@@ -32,6 +34,9 @@ notation:
   n       number of (abstract) states of the options setting (Sec. 4.1.6, appendix B.3)
 All bounds bound |V^pi(s) - V_hat^pi(s)| for every state and policy."""
 
+#: What a sub-command's help says instead of repeating :data:`NOTATION`.
+SEE_NOTATION = "notation (gamma, eps_t, eps_r, r_max, v_max, H, n): see simlemma --help"
+
 
 #: Modules of ``simlemma_app.commands`` that add sub-commands (in this order) when present.
 _COMMAND_MODULES = ("worst_case", "explore", "bench", "check", "paper", "deep", "validate")
@@ -41,16 +46,28 @@ class UsageError(Exception):
     """Bad command-line input; reported with exit status 2."""
 
 
+class _Parser(argparse.ArgumentParser):
+    """argparse, reporting a usage error in one line (``simlemma CMD: error: ...``, exit 2)
+    instead of the usage block; ``--help`` still shows it. Sub-parsers are of this class too."""
+
+    def error(self, message: str) -> NoReturn:
+        self.exit(2, f"{self.prog}: error: {message} (see {self.prog} --help)\n")
+
+
 def _list(kind: Callable[[str], Any], label: str) -> Callable[[str], list[Any]]:
     def parse(text: str) -> list[Any]:
-        items = [t.strip() for t in text.split(",") if t.strip()]
-        if not items:
+        items = [t.strip() for t in text.split(",")]
+        if not any(items):
             raise argparse.ArgumentTypeError(f"expected a comma-separated list of {label}")
+        if not all(items):
+            raise argparse.ArgumentTypeError(
+                f"{text!r} has an empty item: expected a comma-separated list of {label}"
+            )
         out = []
         for t in items:
             try:
                 out.append(kind(t))
-            except ValueError as exc:
+            except (ValueError, OverflowError) as exc:
                 raise argparse.ArgumentTypeError(f"{t!r} is not {label}") from exc
         return out
 
@@ -59,7 +76,7 @@ def _list(kind: Callable[[str], Any], label: str) -> Callable[[str], list[Any]]:
 
 def _int(text: str) -> int:
     value = float(text)
-    if value != int(value):
+    if not math.isfinite(value) or value != int(value):  # inf, 1e400, nan, 2.5
         raise ValueError(text)
     return int(value)
 
@@ -192,16 +209,18 @@ def cmd_witness(args: argparse.Namespace) -> int:
     if args.json:
         print(json.dumps(d, indent=2))
         return 0
+    given = {k: getattr(args, k) for k in d["params"] if getattr(args, k, None) is not None}
     print(f"witness      {d['witness']}   ({d['reference']})")
-    print("parameters   " + ", ".join(f"{k}={v}" for k, v in d["params"].items()))
+    print("requested    " + ", ".join(f"{k}={v:g}" for k, v in given.items()) + "   (as given)")
     print(f"start state  {d['start']}   policy {d['policy']}")
-    print(f"exact gap    {d['gap']!r}   (computed from the two models)")
-    print(f"bound        {d['bound']!r}")
+    print(f"exact gap    {d['gap']:.10g}   (computed from the two models)")
+    print(f"bound        {d['bound']:.10g}")
     print(f"rel. error   {d['relative_error']:.3g}")
     pr = d["premises"]
     print(
-        f"measured     eps_t={pr['eps_t']!r}  eps_r={pr['eps_r']!r}  rewards in "
-        f"[{pr['reward_min']!r}, {pr['reward_max']!r}]  max value {pr['value_max']!r}"
+        f"measured     eps_t={pr['eps_t']:.6g}  eps_r={pr['eps_r']:.6g}  rewards in "
+        f"[{pr['reward_min']:.6g}, {pr['reward_max']:.6g}]  max value {pr['value_max']:.6g}"
+        "   (of the two models built)"
     )
     with np.printoptions(precision=6, suppress=True):
         for label in ("mdp", "mdp_hat"):
@@ -220,6 +239,18 @@ def _load_mdp(path: str, label: str):
     p = Path(path)
     if not p.is_file():
         raise UsageError(f"{label}: no such file {path!r}")
+    import zipfile
+
+    if not zipfile.is_zipfile(p):  # np.load would talk about pickles for a text file
+        raise UsageError(f"{label} {path!r} is not an .npz file (numpy.savez's zip of arrays)")
+
+    def scalar(data: Any, key: str) -> Any:
+        a = data[key]
+        if a.shape != ():
+            raise UsageError(f"{label} {path!r}: {key} must be a scalar, got an array of shape "
+                             f"{a.shape}")  # fmt: skip
+        return a.item()
+
     try:
         with np.load(p, allow_pickle=False) as data:
             files = data.files
@@ -231,15 +262,17 @@ def _load_mdp(path: str, label: str):
                     f"and gamma (scalar) or horizon (integer); found {files}"
                 )
             if third == "horizon":
-                return FiniteHorizonMDP(data["P"], data["R"], data["horizon"].item())
+                return FiniteHorizonMDP(data["P"], data["R"], scalar(data, "horizon"))
             kind = str(data["kind"]) if "kind" in files else "mdp"
             if kind == "options":
-                return OptionModel(data["P"], data["R"], data["gamma"].item())
+                return OptionModel(data["P"], data["R"], scalar(data, "gamma"))
             if kind != "mdp":
                 raise UsageError(f"{label} {path!r}: kind must be 'mdp' or 'options', got {kind!r}")
-            return MDP(data["P"], data["R"], data["gamma"].item())
+            return MDP(data["P"], data["R"], scalar(data, "gamma"))
+    except UsageError:
+        raise
     except (OSError, ValueError) as exc:
-        if isinstance(exc, ValueError) and not isinstance(exc, UsageError):
+        if isinstance(exc, ValueError):
             raise ValueError(f"{label} {path!r}: {exc}") from exc
         raise UsageError(f"{label}: cannot read {path!r} as .npz: {exc}") from exc
 
@@ -275,11 +308,13 @@ def cmd_compare(args: argparse.Namespace) -> int:
         f"premises (this policy):   eps_t={_fmt(res.eps_t_policy)} ({kind})  "
         f"eps_r={_fmt(res.eps_r_policy)}{vm(res.v_max_policy)}"
     )
-    print(f"rewards shifted by {_fmt(-res.reward_shift)}; r_max={_fmt(res.r_max)}")
-    print(f"max |V - V_hat| = {res.max_gap!r} at state {res.worst_state}")
-    print("state  V  V_hat  gap")
+    shift = float(res.reward_shift)
+    shifted = "rewards not shifted" if shift == 0 else f"rewards shifted by {_fmt(-shift + 0.0)}"
+    print(f"{shifted}; r_max={_fmt(res.r_max)}")
+    print(f"max |V - V_hat| = {_fmt(res.max_gap)} at state {res.worst_state}")
+    print(f"{'state':>5}  {'V':>12}  {'V_hat':>12}  {'gap':>12}")
     for s in range(min(S, 20)):
-        print(f"{s}  {_fmt(res.v[s])}  {_fmt(res.v_hat[s])}  {_fmt(res.gap[s])}")
+        print(f"{s:>5}  {_fmt(res.v[s]):>12}  {_fmt(res.v_hat[s]):>12}  {_fmt(res.gap[s]):>12}")
     if S > 20:
         print(f"... ({S - 20} more states; use --json)")
     print("bound                premises  value        measured     slack        measured/bound")
@@ -356,10 +391,11 @@ def cmd_figures(args: argparse.Namespace) -> int:
 # ---------------------------------------------------------------- parser
 def build_parser() -> argparse.ArgumentParser:
     fmt = argparse.RawDescriptionHelpFormatter
-    parser = argparse.ArgumentParser(
+    parser = _Parser(
         prog="simlemma",
         description="Simulation-lemma bounds, tightness witnesses and model comparison "
-        "(thesis chapter 4 and appendix B).",
+        "(thesis chapter 4 and appendix B), the claims ledger, the exploration agents, the "
+        "deep-RL layer and its validation runs.",
         epilog=NOTATION,
         formatter_class=fmt,
     )
@@ -372,7 +408,7 @@ def build_parser() -> argparse.ArgumentParser:
         "with its ratio to the classic bound of its setting (Eq. 4.4, appendix B.2's classic "
         "finite-horizon bound, or Abel et al.'s options bound). Every numeric option takes a "
         "comma-separated list; the table covers every combination (a sweep).",
-        epilog=NOTATION,
+        epilog=SEE_NOTATION,
         formatter_class=fmt,
     )
     pb.add_argument("--gamma", type=_floats, help="discount(s) in [0, 1)")
@@ -392,7 +428,7 @@ def build_parser() -> argparse.ArgumentParser:
         help="build the MDP pair that attains a tight bound",
         description="Build the model pair attaining a tight bound, compute its exact value gap "
         "from the models, and print it next to the bound; --json emits both models' arrays.",
-        epilog=NOTATION,
+        epilog=SEE_NOTATION,
         formatter_class=fmt,
     )
     wsub = pw.add_subparsers(dest="kind", required=True, metavar="KIND")
@@ -419,7 +455,8 @@ def build_parser() -> argparse.ArgumentParser:
     }
     for kind, (ref, names) in specs.items():
         pk = wsub.add_parser(
-            kind, help=ref, description=f"Witness for {ref}.", epilog=NOTATION, formatter_class=fmt
+            kind, help=ref, description=f"Witness for {ref}.", epilog=SEE_NOTATION,
+            formatter_class=fmt,
         )
         for name in names:
             typ, text = helps[name]
@@ -440,7 +477,7 @@ def build_parser() -> argparse.ArgumentParser:
         "options) and eps_r (Eq. 4.3), compute the exact value gap of a policy (default: an "
         "optimal policy of M) and every applicable bound with its slack (slack = bound - max "
         "gap; measured/bound = 1 means the bound is attained).",
-        epilog=NOTATION,
+        epilog=SEE_NOTATION,
         formatter_class=fmt,
     )
     pc.add_argument("model", metavar="M.npz", help="true model")
@@ -475,6 +512,10 @@ def main(argv: Sequence[str] | None = None) -> int:
     args = parser.parse_args(argv)
     try:
         return int(args.func(args))
+    except BrokenPipeError:  # the reader went away (`simlemma bounds ... | head`): not an error
+        devnull = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(devnull, sys.stdout.fileno())  # so the final flush at exit cannot fail again
+        return 0
     except (UsageError, ValueError, TypeError, KeyError) as exc:
         msg = exc.args[0] if exc.args else str(exc)
         print(f"simlemma {args.command}: error: {msg}", file=sys.stderr)

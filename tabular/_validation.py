@@ -33,10 +33,21 @@ def _fmt_index(name: str, idx: tuple[int, ...]) -> str:
     return f"{name}[{', '.join(str(i) for i in idx)}]"
 
 
+def _reject_complex(x: object, name: str) -> None:
+    """``TypeError`` for complex input (a float conversion would drop the imaginary part)."""
+    try:
+        complex_input = isinstance(x, complex) or np.iscomplexobj(x)
+    except (TypeError, ValueError):  # ragged or non-numeric: the float conversion reports it
+        return
+    if complex_input:
+        raise TypeError(f"{name} must be real, got complex values (dtype {np.asarray(x).dtype})")
+
+
 def as_float_array(x: object, name: str) -> np.ndarray:
     """Convert ``x`` to a float64 array, rejecting non-numeric input and NaN or infinity."""
     if isinstance(x, (str, bytes)):
         raise TypeError(f"{name} must be numeric, got a string {x!r}")
+    _reject_complex(x, name)
     try:
         arr = np.asarray(x, dtype=np.float64)
     except (TypeError, ValueError) as exc:
@@ -62,6 +73,7 @@ def check_range(
     ``hi`` may itself be an array broadcastable against ``x`` (for example ``eps_r <= r_max``).
     ``lo_open`` / ``hi_open`` make the corresponding end of the interval strict.
     """
+    _reject_complex(x, name)
     if lo is not None and hi is not None and np.ndim(hi) == 0 and not isinstance(x, (str, bytes)):
         # Fast path: in range (NaN fails both comparisons and infinity the finite bound), so
         # finite too; a failure falls through to the checks that name the offending entry.

@@ -554,8 +554,14 @@ def plot_learning_curves(curves: dict[str, Any], title: str | None = None):
     fig = Figure(figsize=(6.4, 4.2), layout="constrained")
     ax = fig.add_subplot()
     x = curves["steps"]
-    for name, (mean, se) in curves["agents"].items():
-        (line,) = ax.plot(x, mean, label=name)
+    styles = ("-", "--", "-.", ":", (0, (5, 1)), (0, (3, 1, 1, 1, 1, 1)))
+    markers = ("o", "s", "^", "D", "v", "x", "P", "*")
+    for k, (name, (mean, se)) in enumerate(curves["agents"].items()):
+        # a line style and a marker each: an agent whose curve lies under another's stays
+        # visible
+        (line,) = ax.plot(x, mean, label=name, linestyle=styles[k % len(styles)],
+                          marker=markers[k % len(markers)], markevery=max(1, len(x) // 8) + k,
+                          markersize=5)  # fmt: skip
         ax.fill_between(x, mean - se, mean + se, color=line.get_color(), alpha=0.2, lw=0)
     if curves["metric"] == "reward":
         ax.plot(x, curves["oracle"], "k--", label="oracle (expected)")

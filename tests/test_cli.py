@@ -196,14 +196,16 @@ def test_compare_rejects_bad_model_file(tmp_path, capsys):
     assert code == 2 and "lacks" in err
 
 
-def test_help_explains_notation():
-    out = subprocess.run(
-        [sys.executable, "-m", "simlemma_app", "bounds", "--help"],
-        capture_output=True,
-        text=True,
-        check=True,
-    ).stdout
-    assert "L1" in out and "total variation" in out
+def test_help_explains_notation_once_and_subcommands_point_to_it():
+    def helptext(*argv):
+        return subprocess.run([sys.executable, "-m", "simlemma_app", *argv, "--help"],
+                              capture_output=True, text=True, check=True).stdout  # fmt: skip
+
+    top = helptext()
+    assert "L1" in top and "total variation" in top
+    for cmd in (["bounds"], ["compare"], ["witness", "tight"]):
+        out = helptext(*cmd)
+        assert "total variation" not in out and "see simlemma --help" in out
 
 
 def test_compare_finite_and_options_files(tmp_path, capsys):

@@ -162,3 +162,39 @@ def test_replayed_gamma_and_multinomial_equal_the_one_shot_draw():
         err_b[blk] = np.abs(T_b - b.multinomial(n, T_b) / n).sum(-1).max(-1)
     np.testing.assert_array_equal(err_b, err)
     assert a.bit_generator.state == b.bit_generator.state
+
+
+def test_a_killed_check_resumes_from_its_store_to_the_same_bytes(tmp_path):
+    """kill -9 during ``simlemma check --store DIR``, then the same command again: the report and
+    the JSON are byte-identical to an uninterrupted run's."""
+    import signal
+    import subprocess
+    import sys
+    import time
+
+    ids = ",".join(c.id for c in CLAIMS[:8])
+
+    def argv(tag, store):
+        return [sys.executable, "-m", "simlemma_app", "check", "--only", ids, "--store",
+                str(store), "--report", str(tmp_path / f"{tag}.md"), "--json",
+                str(tmp_path / f"{tag}.json")]  # fmt: skip
+
+    subprocess.run(argv("whole", tmp_path / "s1"), check=True, capture_output=True)
+    store = tmp_path / "s2"
+    proc = subprocess.Popen(argv("killed", store), stdout=subprocess.DEVNULL,
+                            stderr=subprocess.DEVNULL)  # fmt: skip
+    deadline = time.time() + 120
+    while time.time() < deadline and proc.poll() is None:
+        if store.is_dir() and len(list(store.glob("*.json"))) >= 3:
+            break
+        time.sleep(0.02)
+    killed = proc.poll() is None
+    if killed:
+        proc.send_signal(signal.SIGKILL)
+    proc.wait()
+    done = len(list(store.glob("*.json")))
+    subprocess.run(argv("resumed", store), check=True, capture_output=True)
+    total = len(list(store.glob("*.json")))
+    assert killed and 1 <= done < total  # it was stopped part-way, with some checks stored
+    assert (tmp_path / "resumed.md").read_bytes() == (tmp_path / "whole.md").read_bytes()
+    assert (tmp_path / "resumed.json").read_bytes() == (tmp_path / "whole.json").read_bytes()

@@ -245,16 +245,18 @@ claim(
     "thm-2-monotone",
     "Theorem 2 / Eq. 4.13, and the last sentence of Sec. 4.2.1",
     "Eq. 4.13 increases in eps_T when eps_R < (1-gamma) V_MAX and decreases when "
-    "eps_R > (1-gamma) V_MAX (derivative proportional to (1-gamma) V_MAX - eps_R). Since the "
-    "premise at eps_T implies the premise at 2, in the second regime the bound at eps_T = 2, "
-    "eps_R + gamma V_MAX, is valid and strictly smaller for every eps_T < 2: Eq. 4.13 as printed "
-    "is then never tight.",
+    "eps_R > (1-gamma) V_MAX (derivative proportional to (1-gamma) V_MAX - eps_R). In the "
+    "second regime its smallest value, at eps_T = 2, is eps_R + gamma V_MAX > V_MAX, so Eq. "
+    "4.13 exceeds the trivial bound V_MAX for every eps_T there and is never tight; the tight "
+    "answer is V_MAX itself (the exact supremum min(Eq. 4.13, V_MAX) of beyond-thm-2).",
     Status.TEXT_ERROR,
     erratum="Sec. 4.2.1 closes with 'the bound in Theorem 2 is true in all cases, it is only "
     "proven to be tight when eps_R <= (1-gamma)V_MAX', leaving tightness open elsewhere; in fact "
-    "for eps_R > (1-gamma)V_MAX Eq. 4.13 decreases in eps_T, so it is strictly loose for every "
-    "eps_T < 2. Corrected statement: |V - V_hat| <= min over e in [eps_T, 2] of Eq. 4.13 at e, "
-    "which is Eq. 4.13 when eps_R <= (1-gamma)V_MAX and eps_R + gamma V_MAX otherwise.",
+    "for eps_R > (1-gamma)V_MAX Eq. 4.13 decreases in eps_T down to eps_R + gamma V_MAX at "
+    "eps_T = 2, which already exceeds V_MAX (as eps_R > (1-gamma)V_MAX), so there the theorem "
+    "never beats the trivial bound. Corrected statement: |V - V_hat| <= min(Eq. 4.13, V_MAX) "
+    "for every eps_R, which is Eq. 4.13 when eps_R <= (1-gamma)V_MAX and V_MAX otherwise; "
+    "both are attained (beyond-thm-2).",
 )
 
 
@@ -275,12 +277,18 @@ def vmax_monotonicity(profile: Profile) -> Evidence:
             clm.append(bounds.tight_vmax(d["gamma"], 2.0, d["eps_r"], d["v_max"]))
     ev = ratio_evidence("gap / Eq. 4.13 at eps_T = 2 (pairs with eps_R > (1-gamma)V_MAX)",
                         meas, clm)
+    # in that regime even the smallest value, eps_R + gamma V_MAX at eps_T = 2, exceeds V_MAX,
+    # so the trivial bound V_MAX is the smaller one everywhere (sympy: the difference is
+    # eps_R - (1 - gamma) V_MAX > 0)
+    above = sp.simplify(VMAX_SYM.subs(et, 2) - vm - (er - (1 - g) * vm))
+    exceeds = bool(np.all(f > vmx)) and above == 0
     return Evidence(
         kind="symbolic",
-        passed=res == 0 and decreasing and ev.passed and len(meas) > 0,
+        passed=res == 0 and decreasing and exceeds and ev.passed and len(meas) > 0,
         summary=f"d/d eps_T Eq. 4.13 x denominator^2 - gamma/2 ((1-gamma)V_MAX - eps_R) = {res}; "
         f"at gamma=0.9, V_MAX=1, eps_R=0.5 the bound falls from {f[0]:.3f} to {f[-1]:.3f} over "
-        f"eps_T in [0, 2]; {ev.summary}",
+        f"eps_T in [0, 2], above V_MAX = 1 throughout (Eq. 4.13 at eps_T = 2 minus V_MAX - "
+        f"(eps_R - (1-gamma)V_MAX) = {above}); {ev.summary}",
         residual=str(res),
         instances=ev.instances,
         worst_ratio=ev.worst_ratio,

@@ -142,3 +142,69 @@ def mbie_increase_bound(profile: Profile) -> Evidence:
         counterexample={"p": [0.1, 0.9], "v": [0.0, 5.0], "v_max": 10.0, "eps_t": 1.0,
                         "gamma": gamma, "increase": ce, "claimed_max": gamma * 5.0},
     )
+
+
+claim(
+    "sec-6.1.3-vmax",
+    "Sec. 6.1.3 ('naturally bounds learning targets below V_MAX')",
+    "MBIE's reweighting keeps its targets, and so its fixed point, at most V_MAX "
+    "= r_max / (1 - gamma) exactly when the optimistic reward R_hat = R_tilde + eps_R is at "
+    "most r_max; with R_hat = R_tilde + eps_R above r_max the fixed point exceeds V_MAX.",
+    Status.FALSE,
+    erratum="Sec. 6.1.3 says MBIE's reweighting 'naturally bounds learning targets below "
+    "V_MAX'. The reweighting moves mass onto successors of value <= V_MAX, but the reward bonus "
+    "eps_R is added on top: with R_hat = R_tilde + eps_R (Eq. 6.2) the fixed point is "
+    "(r + eps_R)/(1 - gamma) for a one-state model with reward r, e.g. r = 1, eps_R = 0.1, "
+    "gamma = 0.9 gives V = 11 > V_MAX = 10. Corrected statement: MBIE's targets stay at most "
+    "V_MAX whenever max(R_tilde + eps_R) <= r_max (for example with the reward bonus clipped, "
+    "R_hat = min(R_tilde + eps_R, r_max)), and that condition is also necessary for the "
+    "fixed point (a state whose optimistic reward exceeds r_max and that can stay put "
+    "exceeds V_MAX).",
+)
+
+
+@check("sec-6.1.3-vmax")
+def mbie_bounded_iff_reward_bounded(profile: Profile) -> Evidence:
+    from tabular.backups import optimistic_value_iteration
+
+    # the counterexample of the erratum, through the package's public solver
+    one = optimistic_value_iteration((np.ones((1, 1, 1)), [[1.0]], np.ones((1, 1), bool)), 0.9,
+                                     method="mbie", eps_t=0.5, eps_r=0.1, v_max=10.0)  # fmt: skip
+    v_one = float(np.max(one.v))
+    rng = np.random.default_rng(profile.rng_seed("sec-6.1.3-vmax"))
+    worst_in, worst_out, n = 0.0, np.inf, min(profile.instances, 200)
+    for _ in range(n):
+        S, A = int(rng.integers(2, 6)), int(rng.integers(1, 4))
+        gamma = float(rng.uniform(0.5, 0.95))
+        P = rng.dirichlet(np.ones(S), (S, A))
+        r_max, eps_t = 1.0, float(rng.uniform(0, 1))
+        eps_r = float(rng.uniform(0, 0.3))
+        v_max = r_max / (1 - gamma)
+        known = np.ones((S, A), bool)
+        R_in = rng.uniform(0, r_max - eps_r, (S, A))  # R_tilde + eps_R <= r_max
+        res = optimistic_value_iteration((P, R_in, known), gamma, method="mbie", eps_t=eps_t,
+                                         eps_r=eps_r, v_max=v_max)  # fmt: skip
+        worst_in = max(worst_in, float(np.max(res.v)) / v_max)
+        R_out = R_in.copy()  # one pair whose optimistic reward exceeds r_max, and P stays
+        R_out[0, 0] = r_max - eps_r / 2
+        P_out = P.copy()
+        P_out[0, 0] = np.eye(S)[0]
+        res = optimistic_value_iteration((P_out, R_out + eps_r / 2 + eps_r, known), gamma,
+                                         method="mbie", eps_t=eps_t, eps_r=0.0,
+                                         v_max=v_max)  # fmt: skip
+        worst_out = min(worst_out, float(res.v[0]) / v_max)
+    passed = v_one > 10.0 and abs(v_one - 11.0) < 1e-6 and worst_in <= 1 + 1e-9 and (
+        worst_out > 1.0
+    )
+    return Evidence(
+        kind="property",
+        passed=bool(passed),
+        summary=f"one state, r = 1, eps_R = 0.1, gamma = 0.9: V = {v_one:.6g} > V_MAX = 10; "
+        f"{n} random models with R_tilde + eps_R <= r_max: max V / V_MAX = {worst_in:.6g}; "
+        f"with one self-looping pair of optimistic reward above r_max: min V(s0) / V_MAX = "
+        f"{worst_out:.6g} (> 1)",
+        instances=n,
+        worst_ratio=worst_in,
+        counterexample={"P": [[[1.0]]], "R": [[1.0]], "gamma": 0.9, "eps_t": 0.5,
+                        "eps_r": 0.1, "v_max": 10.0, "V": v_one},
+    )  # fmt: skip

@@ -116,3 +116,55 @@ def eq_6_5_correspondence(profile: Profile) -> Evidence:
         instances=n,
         residual=str(residual),
     )
+
+
+claim(
+    "sec-6.2.1-optimistic",
+    "Sec. 6.2.1 ('guaranteed to be optimistic compared to' the empirical MDP)",
+    "VMI's fixed point is at least the empirical MDP's, state by state and for every weight "
+    "w in [0, 1], exactly when the empirical MDP's values are at most V_MAX (guaranteed when "
+    "R_tilde <= r_max = (1 - gamma) V_MAX); with empirical values above V_MAX it can be lower.",
+    Status.TEXT_ERROR,
+    erratum="Sec. 6.2.1 calls VMI's transition 'guaranteed to be optimistic compared to' the "
+    "empirical MDP without a condition. Each VMI backup adds gamma w (V_MAX - V(s')) to the "
+    "empirical one, which is >= 0 only where V(s') <= V_MAX. Corrected statement: VMI is "
+    "optimistic with respect to the empirical MDP whenever the empirical values lie in "
+    "[0, V_MAX], for instance when every empirical reward is at most r_max = (1 - gamma) V_MAX; "
+    "a one-state model with reward 2, gamma = 0.9, V_MAX = 10 and w = 0.5 has empirical value "
+    "20 but VMI value 130/11 = 11.82.",
+)
+
+
+@check("sec-6.2.1-optimistic")
+def vmi_optimistic_iff_values_below_vmax(profile: Profile) -> Evidence:
+    from tabular.backups import optimistic_value_iteration
+
+    def fixed(P, R, gamma, method, **kw):
+        known = np.ones(R.shape, bool)
+        return optimistic_value_iteration((P, R, known), gamma, method=method, **kw).v
+
+    one_p, one_r = np.ones((1, 1, 1)), np.array([[2.0]])
+    v_emp = float(fixed(one_p, one_r, 0.9, "empirical")[0])
+    v_vmi = float(fixed(one_p, one_r, 0.9, "vmi", weight=0.5, v_max=10.0)[0])
+    rng = np.random.default_rng(profile.rng_seed("sec-6.2.1-optimistic"))
+    n, worst = min(profile.instances, 200), np.inf
+    for _ in range(n):
+        S, A = int(rng.integers(2, 6)), int(rng.integers(1, 4))
+        gamma, r_max = float(rng.uniform(0.5, 0.95)), 1.0
+        P = rng.dirichlet(np.ones(S), (S, A))
+        R = rng.uniform(0, r_max, (S, A))
+        w = rng.uniform(0, 1, (S, A))
+        diff = fixed(P, R, gamma, "vmi", weight=w, v_max=r_max / (1 - gamma)) - fixed(
+            P, R, gamma, "empirical")
+        worst = min(worst, float(np.min(diff)))
+    passed = worst >= -1e-8 and abs(v_emp - 20.0) < 1e-6 and abs(v_vmi - 130 / 11) < 1e-6
+    return Evidence(
+        kind="property",
+        passed=bool(passed),
+        summary=f"{n} random models with R <= r_max and weights in [0, 1]: min over states of "
+        f"V_VMI - V_empirical = {worst:.3g} (>= 0); one state with R = 2 > r_max = 1: empirical "
+        f"{v_emp:.6g}, VMI (w = 0.5) {v_vmi:.6g}",
+        instances=n,
+        counterexample={"R": 2.0, "gamma": 0.9, "v_max": 10.0, "weight": 0.5,
+                        "v_empirical": v_emp, "v_vmi": v_vmi},
+    )  # fmt: skip

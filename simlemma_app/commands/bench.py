@@ -569,7 +569,7 @@ def register(sub: Any) -> None:
     pb = sub.add_parser(
         "bench",
         help="measure every performance target (ratios against floors and peers)",
-        description=__doc__,
+        description=__doc__.replace("``", "'"),  # plain text for --help
         formatter_class=argparse.RawDescriptionHelpFormatter,
     )
     pb.add_argument("--quick", action="store_true", help="small CI-sized run (not the targets)")

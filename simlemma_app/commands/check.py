@@ -24,7 +24,9 @@ def register(sub: argparse._SubParsersAction) -> None:
         "--profile",
         choices=("quick", "full"),
         default="quick",
-        help="quick: minutes on two cores (default); full: many more instances",
+        help="quick (default): 10-20 s on two cores once the validation records are stored "
+        "(the first run trains them, a few minutes); full: many more instances, about 2.5 min "
+        "with --jobs 2",
     )
     p.add_argument("--only", help="comma-separated claim ids")
     p.add_argument("--jobs", type=int, default=1, help="parallel workers (joblib)")
@@ -46,13 +48,21 @@ def register(sub: argparse._SubParsersAction) -> None:
         help="where to write the generated report (default paper/claims.md)",
     )
     p.add_argument("--no-report", action="store_true", help="do not write the report")
+    p.add_argument(
+        "--store",
+        metavar="DIR",
+        help="keep each finished check in DIR and reuse it on a rerun, so a killed run resumes "
+        "(default with --profile full: results/ledger/full-<code hash>; the quick profile "
+        "stores nothing unless given)",
+    )
+    p.add_argument("--no-store", action="store_true", help="recompute every check, store none")
     p.set_defaults(func=run)
 
 
 def run(args: argparse.Namespace) -> int:
-    from proofs_check.ledger import REGISTRY, all_claims
+    from proofs_check.ledger import PROFILES, REGISTRY, all_claims
     from proofs_check.report import summary_line, table, write_claims_md
-    from proofs_check.runner import run_ledger
+    from proofs_check.runner import default_store, run_ledger
 
     from ..cli import UsageError
 
@@ -73,6 +83,15 @@ def run(args: argparse.Namespace) -> int:
         )
     if args.scheduler and args.backend != "dask":
         raise UsageError("--scheduler goes with --backend dask")
+    if args.store and args.no_store:
+        raise UsageError("--store and --no-store exclude each other")
+    store = None
+    if args.store:
+        store = Path(args.store)
+    elif args.profile == "full" and not args.no_store:
+        store = default_store(PROFILES["full"])
+    if store is not None and store.exists() and not store.is_dir():
+        raise UsageError(f"--store {str(store)!r} exists and is not a directory")
     if args.backend == "dask":
         try:
             from dask.distributed import Client
@@ -86,7 +105,8 @@ def run(args: argparse.Namespace) -> int:
             else Client(n_workers=args.jobs, threads_per_worker=1, dashboard_address=None)
         )
         try:
-            res = run_ledger(args.profile, only=only, jobs=args.jobs, backend="dask")
+            res = run_ledger(args.profile, only=only, jobs=args.jobs, backend="dask",
+                             store=store)  # fmt: skip
         finally:
             client.close()
     else:
@@ -96,6 +116,7 @@ def run(args: argparse.Namespace) -> int:
             jobs=args.jobs,
             backend=args.backend,
             progress=args.jobs == 1,
+            store=store,
         )
     print(table(res))
     print(summary_line(res))

@@ -118,7 +118,7 @@ def register(sub: Any) -> None:
     p = sub.add_parser(
         "validate",
         help="run one small deep-RL validation experiment of the thesis's claims",
-        description=__doc__,
+        description=__doc__.replace("``", "'"),  # plain text for --help
         epilog=HELP,
         formatter_class=argparse.RawDescriptionHelpFormatter,
     )

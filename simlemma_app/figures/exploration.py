@@ -17,6 +17,10 @@ from ._common import REFERENCE_STYLE, readonly
 if TYPE_CHECKING:  # pragma: no cover
     from matplotlib.figure import Figure
 
+#: Per agent, in order: a line style and a marker (distinct even where curves coincide).
+AGENT_LINESTYLES = ("-", "--", "-.", ":", (0, (5, 1)), (0, (3, 1, 1, 1, 1, 1)))
+AGENT_MARKERS = ("o", "s", "^", "D", "v", "x", "P", "*")
+
 __all__ = [
     "ExplorationData",
     "exploration_data",
@@ -141,11 +145,15 @@ def plot_exploration(data: ExplorationData) -> Figure:
         top, bottom = axes[0, j], axes[1, j]
         for k, agent in enumerate(data.agents):
             c = colors[k % len(colors)]
+            # a line style and a marker each, so an agent drawn under another stays visible
+            style = {"linestyle": AGENT_LINESTYLES[k % len(AGENT_LINESTYLES)],
+                     "marker": AGENT_MARKERS[k % len(AGENT_MARKERS)],
+                     "markevery": max(1, len(x) // 8) + k, "markersize": 5}  # fmt: skip
             for ax, mean, se in (
                 (top, data.reward_mean[j, k], data.reward_se[j, k]),
                 (bottom, data.sample_complexity_mean[j, k], data.sample_complexity_se[j, k]),
             ):
-                ax.plot(x, mean, color=c, label=agent)
+                ax.plot(x, mean, color=c, label=agent, **style)
                 ax.fill_between(x, mean - se, mean + se, color=c, alpha=0.2, linewidth=0)
         top.plot(x, data.oracle[j], color="black", linestyle="--", label="optimal policy")
         bottom.plot(x, x, label=r"every step ($t$)", **REFERENCE_STYLE)
