@@ -33,8 +33,31 @@ def _fmt_index(name: str, idx: tuple[int, ...]) -> str:
     return f"{name}[{', '.join(str(i) for i in idx)}]"
 
 
+#: Array kinds a float conversion would accept but misread: booleans, strings (``"0.5"``
+#: parses), dates and durations, raw bytes.
+_NOT_REAL_KINDS = {"b": "booleans", "U": "strings", "S": "bytes", "M": "dates", "m": "durations",
+                   "V": "raw bytes"}  # fmt: skip
+
+
+def _describe(x: object) -> str:
+    """A short description of ``x`` for an error message (never the whole array)."""
+    if isinstance(x, np.ndarray):
+        return f"an array of dtype {x.dtype} and shape {x.shape}"
+    if isinstance(x, (list, tuple)):
+        return f"a {type(x).__name__} of length {len(x)}"
+    text = repr(x)
+    return f"{type(x).__name__} {text if len(text) <= 60 else text[:57] + '...'}"
+
+
 def _reject_complex(x: object, name: str) -> None:
-    """``TypeError`` for complex input (a float conversion would drop the imaginary part)."""
+    """``TypeError`` for complex input (a float conversion would drop the imaginary part) and
+    for arrays of booleans, strings or dates (which it would misread)."""
+    if isinstance(x, (bool, np.bool_)):
+        raise TypeError(f"{name} must be a real number, got the boolean {x!r}")
+    dtype = getattr(x, "dtype", None)
+    if isinstance(x, np.ndarray) and dtype is not None and dtype.kind in _NOT_REAL_KINDS:
+        raise TypeError(f"{name} must hold real numbers, got {_NOT_REAL_KINDS[dtype.kind]} "
+                        f"(dtype {dtype}, shape {x.shape})")  # fmt: skip
     try:
         complex_input = isinstance(x, complex) or np.iscomplexobj(x)
     except (TypeError, ValueError):  # ragged or non-numeric: the float conversion reports it
@@ -51,7 +74,7 @@ def as_float_array(x: object, name: str) -> np.ndarray:
     try:
         arr = np.asarray(x, dtype=np.float64)
     except (TypeError, ValueError) as exc:
-        raise TypeError(f"{name} must be numeric, got {type(x).__name__} {x!r}") from exc
+        raise TypeError(f"{name} must be numeric, got {_describe(x)}") from exc
     if not np.isfinite(arr).all():
         idx = _first_bad(~np.isfinite(arr))
         raise ValueError(f"{_fmt_index(name, idx)} = {arr[idx]} is not finite")

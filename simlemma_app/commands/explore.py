@@ -81,7 +81,10 @@ def cmd_explore(args: argparse.Namespace) -> int:
 
     if args.env not in envs.ENVIRONMENTS:
         raise UsageError(f"--env {args.env!r} is not one of {sorted(envs.ENVIRONMENTS)}")
-    names = [a.strip() for a in args.agents.split(",") if a.strip()]
+    names = [a.strip() for a in args.agents.split(",")]
+    if not all(names):
+        raise UsageError(f"--agents {args.agents!r} has an empty item: give agent names "
+                         "separated by commas")  # fmt: skip
     if not names:
         raise UsageError("--agents must name at least one agent")
     bad = [a for a in names if a not in ag.AGENTS]
