@@ -43,13 +43,11 @@ def _bare_pair(obs_dim: int, n_actions: int, d: int = 20):
     import torch
     from torch import nn
 
-    def mlp(n_out: int) -> nn.Module:
-        return nn.Sequential(nn.Linear(obs_dim, HIDDEN[0]), nn.ReLU(),
-                             nn.Linear(HIDDEN[0], HIDDEN[1]), nn.ReLU(),
-                             nn.Linear(HIDDEN[1], n_out))  # fmt: skip
+    from deep.nets import mlp
 
     gen = torch.Generator().manual_seed(0)
-    q, f_hat, f_prior = mlp(n_actions), mlp(d), mlp(d)
+    q, f_hat, f_prior = mlp(obs_dim, HIDDEN, n_actions), mlp(obs_dim, HIDDEN, d), mlp(
+        obs_dim, HIDDEN, d)
     q_target = copy.deepcopy(q)
     opt_q = torch.optim.Adam(q.parameters(), lr=1e-4, fused=True)
     opt_f = torch.optim.Adam(f_hat.parameters(), lr=1e-4, fused=True)

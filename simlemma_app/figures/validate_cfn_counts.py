@@ -10,7 +10,6 @@ The figure is a function of the stored records: those of the ``full`` profile wh
 
 from __future__ import annotations
 
-import json
 import os
 from dataclasses import dataclass
 from pathlib import Path
@@ -19,6 +18,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from ._common import readonly
+from .validation import experiment_root, find_validation, quick_run
 
 if TYPE_CHECKING:  # pragma: no cover
     from matplotlib.figure import Figure
@@ -105,22 +105,13 @@ class ValidateCFNCountsData:
 
 
 def _load(root: Path) -> tuple[str, str, list[dict[str, Any]]]:
-    """``(source, profile, records)``: ``root`` itself when it is a run directory (it holds
-    ``summary.json``, as ``simlemma validate --out`` writes), else its stored full, else its
-    stored quick, else a fresh quick run (stored in the default directory)."""
-    here = (root / "summary.json").is_file()
-    for profile, d in ([(None, root)] if here else
-                       [("full", root / "full"), ("quick", root / "quick")]):  # fmt: skip
-        if (d / "summary.json").is_file():
-            if profile is None:
-                profile = json.loads((d / "summary.json").read_text()).get("profile", d.name)
-            files = sorted((d / "records").glob("*.json"))
-            if not files:
-                raise ValueError(f"{d} has a summary.json but no records/*.json")
-            return str(d), profile, [json.loads(f.read_text()) for f in files]
-    from deep.validate.runner import validate
-
-    result = validate("cfn-counts", "quick", jobs=min(2, os.cpu_count() or 1))  # stored: reused
+    """``(source, profile, records)`` (:func:`.validation.find_validation`), else a fresh quick
+    run, stored in the default directory."""
+    found = find_validation(root)
+    if found is not None:
+        d, profile, records, _ = found
+        return str(d), profile, records
+    result = quick_run("cfn-counts")
     return f"quick profile, computed into {result.out}", "quick", result.records
 
 
@@ -136,11 +127,7 @@ def validate_cfn_counts_data(
     """
     from deep.validate import cfn_counts as cc
 
-    if root is None:  # $SIMLEMMA_RESULTS/validate/cfn-counts
-        from deep.validate.runner import default_out
-
-        root = default_out("cfn-counts", "full").parent
-    source, profile, records = _load(Path(root))
+    source, profile, records = _load(Path(experiment_root("cfn-counts") if root is None else root))
     summary = cc.summarize(records, profile)
     series = summary["measured"]["series"]
     records = sorted(records, key=lambda r: (r["config"]["seed"], r["config"]["variant"]))

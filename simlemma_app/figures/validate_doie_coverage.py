@@ -8,7 +8,6 @@ else a fresh ``quick`` run in memory (about half a CPU-minute; needs torch).
 
 from __future__ import annotations
 
-import json
 import os
 from dataclasses import dataclass
 from pathlib import Path
@@ -17,6 +16,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from ._common import new_figure, readonly
+from .validation import experiment_root, find_validation, quick_run
 
 if TYPE_CHECKING:  # pragma: no cover
     from matplotlib.figure import Figure
@@ -78,21 +78,12 @@ class ValidateDoieCoverageData:
 
 
 def _load(root: Path) -> tuple[list[dict[str, Any]], str, int, str] | None:
-    """The records under ``root``: a run directory itself (it holds ``summary.json``, as
-    ``simlemma validate --out`` writes), else its ``full``, then its ``quick`` profile."""
-    from deep.validate.base import get
-
-    exp = get(NAME)
-    here = (root / "summary.json").is_file()
-    for d in [root] if here else [root / "full", root / "quick"]:
-        summary = d / "summary.json"
-        if summary.is_file():
-            meta = json.loads(summary.read_text())
-            profile, seeds = meta.get("profile", d.name), int(meta["seeds"])
-            records = [json.loads((d / "records" / f"{c['id']}.json").read_text())
-                       for c in exp.configs(profile, seeds)]  # fmt: skip
-            return records, profile, seeds, str(d)
-    return None
+    """The stored run under ``root`` (:func:`.validation.find_validation`)."""
+    found = find_validation(root)
+    if found is None:
+        return None
+    d, profile, records, summary = found
+    return records, profile, int(summary["seeds"]), str(d)
 
 
 def _mean_se(a: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -114,17 +105,11 @@ def validate_doie_coverage_data(
     """
     from deep.validate import doie_coverage as dc
 
-    if root is None:
-        from deep.validate.runner import default_out
-
-        root = default_out(NAME, "full").parent
-    loaded = _load(Path(root))
+    loaded = _load(Path(experiment_root(NAME) if root is None else root))
     if loaded is None:
-        from deep.validate.runner import validate
-
-        res = validate(NAME, "quick", jobs=min(2, os.cpu_count() or 1))  # stored: reused
+        res = quick_run(NAME)
         records, profile, seeds = res.records, "quick", res.summary["seeds"]
-        source = "quick run (not stored)"
+        source = f"quick profile, computed into {res.out}"
     else:
         records, profile, seeds, source = loaded
     summary = dc.summarize(records, profile)

@@ -8,7 +8,6 @@ else a quick run computed on the spot (not written).
 
 from __future__ import annotations
 
-import json
 import os
 from dataclasses import dataclass
 from pathlib import Path
@@ -17,6 +16,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from ._common import REFERENCE_STYLE, readonly
+from .validation import experiment_root, find_validation, quick_run
 
 if TYPE_CHECKING:  # pragma: no cover
     from matplotlib.figure import Figure
@@ -62,16 +62,9 @@ class ValidateFittedQData:
 
 
 def _stored(root: Path) -> tuple[str, list[dict[str, Any]], dict[str, Any]] | None:
-    """A run directory itself (it holds ``summary.json``, as ``simlemma validate --out``
-    writes), else ``root``'s ``full``, then ``quick`` profile."""
-    here = (root / "summary.json").exists()
-    for profile, out in ([(root.name, root)] if here else
-                         [("full", root / "full"), ("quick", root / "quick")]):  # fmt: skip
-        if (out / "summary.json").exists():
-            summary = json.loads((out / "summary.json").read_text())
-            records = [json.loads(p.read_text()) for p in sorted((out / "records").glob("*.json"))]
-            return profile, records, summary
-    return None
+    """``(profile, records, summary)`` under ``root`` (:func:`.validation.find_validation`)."""
+    found = find_validation(root)
+    return None if found is None else (found[1], found[2], found[3])
 
 
 def validate_fitted_q_data(root: str | os.PathLike[str] | None = None) -> ValidateFittedQData:
@@ -85,15 +78,11 @@ def validate_fitted_q_data(root: str | os.PathLike[str] | None = None) -> Valida
     ValidateFittedQData
     """
     from deep.validate.fitted_q import CRITERION
-    from deep.validate.runner import default_out
-
     if root is None:  # $SIMLEMMA_RESULTS/validate/fitted-q
-        root = default_out("fitted-q", "full").parent
+        root = experiment_root("fitted-q")
     found = _stored(Path(root))
     if found is None:
-        from deep.validate.runner import validate
-
-        result = validate("fitted-q", "quick", jobs=min(2, os.cpu_count() or 1))  # stored: reused
+        result = quick_run("fitted-q")
         source, records, summary = "computed", result.records, result.summary
     else:
         source, records, summary = found

@@ -30,24 +30,50 @@ VALIDATION_FIGURES = {
 }  # fmt: skip
 
 
+def find_validation(
+    root: str | Path,
+) -> tuple[Path, str, list[dict[str, Any]], dict[str, Any]] | None:
+    """The stored run under ``root``: ``root`` itself when it holds ``summary.json`` (a run
+    directory, as ``simlemma validate --out`` writes it), else its ``full``, then its
+    ``quick`` profile directory. ``(directory, profile, records, summary)``, the records in
+    file-name order; ``None`` when nothing is stored there."""
+    root = Path(root)
+    candidates = [root] if (root / "summary.json").is_file() else [root / "full",
+                                                                   root / "quick"]  # fmt: skip
+    for d in candidates:
+        if (d / "summary.json").is_file():
+            summary = json.loads((d / "summary.json").read_text())
+            records = [json.loads(f.read_text()) for f in sorted((d / "records").glob("*.json"))]
+            if not records:
+                raise ValueError(f"{d} has a summary.json but no records/*.json")
+            return d, summary.get("profile", d.name), records, summary
+    return None
+
+
+def experiment_root(name: str) -> Path:
+    """``$SIMLEMMA_RESULTS/validate/<name>``: where an experiment's profiles are stored."""
+    from deep.validate.runner import default_out
+
+    return default_out(name, "full").parent
+
+
+def quick_run(name: str) -> Any:
+    """Run experiment ``name``'s quick profile into its default directory (two local workers),
+    so the next figure loads it instead of training again."""
+    from deep.validate.runner import validate
+
+    return validate(name, "quick", jobs=min(2, os.cpu_count() or 1))
+
+
 def load_validation(
     name: str, out: str | Path | None = None
 ) -> tuple[list[dict[str, Any]], dict[str, Any], str]:
     """``(records, summary, source)`` of experiment ``name`` (see the module docstring)."""
-    from deep.validate.runner import default_out, validate
-
-    candidates = [Path(out)] if out is not None else [default_out(name, "full"),
-                                                      default_out(name, "quick")]  # fmt: skip
-    for d in candidates:
-        if (d / "summary.json").is_file():
-            summary = json.loads((d / "summary.json").read_text())
-            from deep.validate.base import get
-
-            exp = get(name)
-            ids = [c["id"] for c in exp.configs(summary["profile"], summary["seeds"])]
-            records = [json.loads((d / "records" / f"{i}.json").read_text()) for i in ids]
-            return records, summary, str(d)
-    res = validate(name, "quick", jobs=min(2, os.cpu_count() or 1))  # stored: reused
+    found = find_validation(experiment_root(name) if out is None else out)
+    if found is not None:
+        d, _, records, summary = found
+        return records, summary, str(d)
+    res = quick_run(name)
     return res.records, res.summary, f"quick profile, computed now into {res.out}"
 
 
