@@ -755,25 +755,40 @@ def _solve_cvxpy(plan: _Plan) -> tuple[np.ndarray, np.ndarray]:
         }
     values, xs = np.empty(plan.n_rows), np.empty((plan.n_rows, plan.width))
     for n, (label, p, v, eps) in enumerate(_lp_rows(plan)):
+        if eps == 0.0:
+            # The L1 ball of radius 0 is the single point p_hat; an interior point method
+            # would only return it to within its feasibility tolerance (about 1e-9).
+            xs[n] = p
+            values[n] = v @ p
+            continue
         p_par.value, v_par.value, eps_par.value, total_par.value = p, v, eps, p.sum()
+        failed = False
         with warnings.catch_warnings():
             warnings.filterwarnings("ignore", message="Solution may be inaccurate")
-            prob.solve(**opts)
+            try:
+                prob.solve(**opts)
+            except cp.SolverError:  # e.g. Clarabel stalling at the tight tolerances
+                failed = True
         x_row = x
-        if prob.status == cp.OPTIMAL_INACCURATE and _feasible(x.value, p, eps):
+        if not failed and prob.status == cp.OPTIMAL_INACCURATE and _feasible(x.value, p, eps):
             # At the tight tolerances above, tiny radii (eps_t ~ 1e-9) can end "inaccurate"
             # although the point is feasible to 1e-9 (checked here, independently of the
             # solver) and its value is within ~1e-9 of the optimum: accept it.
             xs[n] = x.value
             values[n] = v @ xs[n]
             continue
-        if prob.status == cp.OPTIMAL_INACCURATE and opts:
+        if (failed or prob.status == cp.OPTIMAL_INACCURATE) and opts:
             # Tiny radii (eps_t ~ 1e-9) can stall the interior point at the tight tolerances;
             # solve this row once more, from scratch, at the solver's default tolerances.
             _, fresh, x_row, fp, fv, fe, ft = _build_cvxpy_problem(plan.width)
             fp.value, fv.value, fe.value, ft.value = p, v, eps, p.sum()
-            fresh.solve(solver=opts["solver"])
-            status, solver = fresh.status, fresh.solver_stats.solver_name
+            try:
+                fresh.solve(solver=opts["solver"])
+                status, solver = fresh.status, fresh.solver_stats.solver_name
+            except cp.SolverError:
+                status, solver = "solver error", opts["solver"]
+        elif failed:
+            status, solver = "solver error", "default solver"
         else:
             status, solver = prob.status, prob.solver_stats.solver_name
         if status != cp.OPTIMAL:

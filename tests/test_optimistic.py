@@ -521,3 +521,14 @@ def test_bench_quick_reports_the_deep_targets(tmp_path):
     targets = [t["target"] for t in json.loads(out.read_text())["targets"]]
     assert len(targets) == 4
     assert any("steps/s" in t for t in targets) and any("knownness" in t for t in targets)
+
+
+def test_cvxpy_oracle_at_radius_zero_returns_the_estimate_itself():
+    """The L1 ball of radius 0 is the single point p_hat: no interior point tolerance leaks in
+    (Clarabel alone returned 5e-9 instead of 0 on this row)."""
+    p_hat = np.array([[2.28571428e-09, 1.0 - 2.28571428e-09, 0.0, 0.0]])
+    v = np.array([0.0, 0.0, 2.0, 0.0])
+    np.testing.assert_array_equal(
+        optimistic_transition(p_hat, v, 0.0, method="cvxpy"), p_hat
+    )
+    assert optimistic_expectation(p_hat, v, 0.0, method="cvxpy")[0] == 0.0

@@ -54,7 +54,7 @@ states instead of four of one. The buffer is FIFO with ``capacity`` items (A.4.2
 from __future__ import annotations
 
 import copy
-from collections.abc import Callable, Iterable, Sequence
+from collections.abc import Sequence
 from typing import Any
 
 import numpy as np
@@ -65,18 +65,16 @@ from tabular import rules
 from tabular._validation import check_range, check_scalar_int
 
 from ..sumtree import SumTree
-from ._networks import default_network, zero_output_layer
+from ._learned import NetworkFactory, OptimizerFactory, TrainingOptions, build_network, make_adam
+from ._networks import zero_output_layer
 from ._running import RunningMeanVar
-from ._seeding import child_seeds, seeded_init, torch_generator
+from ._seeding import child_seeds, torch_generator
 from .base import NoveltyModule
 
 __all__ = ["CFN"]
 
 #: Added to the prior's running variance before the square root (a constant output).
 PRIOR_EPS = 1e-12
-
-NetworkFactory = Callable[[tuple[int, ...], int], nn.Module]
-OptimizerFactory = Callable[[Iterable[nn.Parameter]], torch.optim.Optimizer]
 
 
 class CFN(NoveltyModule):
@@ -135,34 +133,25 @@ class CFN(NoveltyModule):
     ) -> None:
         super().__init__(obs_shape, n_actions)
         self.d = check_scalar_int(d, "d", 1)
-        self.hidden = tuple(check_scalar_int(h, f"hidden[{i}]", 1) for i, h in enumerate(hidden))
-        self.conv = bool(conv)
-        self.lr = float(check_range(lr, "lr", 0.0, lo_open=True))
-        self.batch_size = check_scalar_int(batch_size, "batch_size", 1)
-        self.capacity = check_scalar_int(capacity, "capacity", 1)
+        opts = TrainingOptions.check(hidden, conv, lr, batch_size, capacity)
+        self.hidden, self.conv, self.lr = opts.hidden, opts.conv, opts.lr
+        self.batch_size, self.capacity = opts.batch_size, opts.capacity
         self.alpha = float(check_range(alpha, "alpha", 0.0, 1.0))
         self.use_prior = bool(prior)
         self.prioritized = bool(prioritized)
         self.zero_coins = bool(zero_coins)
 
         init_hat, init_prior, coin_seed, sample_seed = child_seeds(seed, 4)
-        build = network or (
-            lambda shape, out: default_network(shape, out, self.hidden, conv=self.conv)
-        )
-        with seeded_init(init_hat):
-            self.f_hat = build(self.obs_shape, self.d)
+        self.f_hat = build_network(network, opts, self.obs_shape, self.d, init_hat)
         zero_output_layer(self.f_hat)
         self.f_prior: nn.Module | None = None
         if self.use_prior:
-            with seeded_init(init_prior):
-                self.f_prior = build(self.obs_shape, self.d)
-            self.f_prior.requires_grad_(False)
-            self.f_prior.eval()
+            self.f_prior = build_network(
+                network, opts, self.obs_shape, self.d, init_prior, frozen=True
+            )
         self.prior_stats = RunningMeanVar((self.d,), pseudo_count=0.0)
         self._refresh_prior_norm()
-        self.optimizer = (optimizer or (lambda p: torch.optim.Adam(p, lr=self.lr, fused=True)))(
-            self.f_hat.parameters()
-        )
+        self.optimizer = make_adam(optimizer, self.lr, self.f_hat.parameters())
 
         self._coin_gen = torch_generator(coin_seed)
         self.rng = np.random.default_rng(sample_seed)

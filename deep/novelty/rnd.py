@@ -28,24 +28,20 @@ normalisers. CPU tensors.
 from __future__ import annotations
 
 import copy
-from collections.abc import Callable, Iterable, Sequence
+from collections.abc import Sequence
 from typing import Any
 
 import numpy as np
 import torch
-from torch import nn
 
 from tabular._validation import check_range, check_scalar_int
 
-from ._networks import default_network
+from ._learned import NetworkFactory, OptimizerFactory, TrainingOptions, build_network, make_adam
 from ._running import RunningMeanVar
-from ._seeding import child_seeds, seeded_init
+from ._seeding import child_seeds
 from .base import NoveltyModule
 
 __all__ = ["RND"]
-
-NetworkFactory = Callable[[tuple[int, ...], int], nn.Module]
-OptimizerFactory = Callable[[Iterable[nn.Parameter]], torch.optim.Optimizer]
 
 
 class RND(NoveltyModule):
@@ -97,28 +93,19 @@ class RND(NoveltyModule):
     ) -> None:
         super().__init__(obs_shape, n_actions)
         self.out_dim = check_scalar_int(out_dim, "out_dim", 1)
-        self.hidden = tuple(check_scalar_int(h, f"hidden[{i}]", 1) for i, h in enumerate(hidden))
-        self.conv = bool(conv)
-        self.lr = float(check_range(lr, "lr", 0.0, lo_open=True))
-        self.batch_size = check_scalar_int(batch_size, "batch_size", 1)
-        self.capacity = check_scalar_int(capacity, "capacity", 1)
+        opts = TrainingOptions.check(hidden, conv, lr, batch_size, capacity)
+        self.hidden, self.conv, self.lr = opts.hidden, opts.conv, opts.lr
+        self.batch_size, self.capacity = opts.batch_size, opts.capacity
         self.obs_clip = float(check_range(obs_clip, "obs_clip", 0.0, lo_open=True))
         self.squared = bool(squared)
         self.normalize_bonus = bool(normalize_bonus)
 
         init_target, init_pred, sample_seed = child_seeds(seed, 3)
-        build = network or (
-            lambda shape, out: default_network(shape, out, self.hidden, conv=self.conv)
+        self.target = build_network(
+            network, opts, self.obs_shape, self.out_dim, init_target, frozen=True
         )
-        with seeded_init(init_target):
-            self.target = build(self.obs_shape, self.out_dim)
-        self.target.requires_grad_(False)
-        self.target.eval()
-        with seeded_init(init_pred):
-            self.predictor = build(self.obs_shape, self.out_dim)
-        self.optimizer = (optimizer or (lambda p: torch.optim.Adam(p, lr=self.lr, fused=True)))(
-            self.predictor.parameters()
-        )
+        self.predictor = build_network(network, opts, self.obs_shape, self.out_dim, init_pred)
+        self.optimizer = make_adam(optimizer, self.lr, self.predictor.parameters())
         self.obs_stats = RunningMeanVar(self.obs_shape)
         self.bonus_stats = RunningMeanVar(())
         self._refresh()
