@@ -12,6 +12,17 @@ its checks passed; otherwise the claim is reported ``"check failed"``. What "pas
 check's own computation: a bound claimed to hold passes when no instance exceeded it; a claim
 recorded as false passes when a counterexample was found and verified; a tightness claim passes
 when a witness attains the bound.
+
+The status vocabulary (:class:`Status`): *holds*; *holds and tight*; *holds, but the printed
+proof or text has an error*; *false as printed*; *not checkable here*; for measured claims
+*reproduced at small scale* and *not reproduced at small scale*; and *definition*, the status
+of an entry that records a numbered equation defining something (an update rule, a premise,
+a quantity) rather than asserting it. A definition cannot be true or false; its entry says what
+the definition is and which code implements it, and its checks compute that the implementing
+function agrees with a direct evaluation of the printed formula on seeded inputs (and that the
+code said to use it calls it). Like any other status it is reported only when every check
+passed. :mod:`proofs_check.equations` maps every numbered equation of the thesis to the entries
+covering it.
 """
 
 from __future__ import annotations
@@ -51,6 +62,8 @@ class Status(enum.StrEnum):
     #: records of a validation run, :mod:`deep.validate`); neither is a failure of the ledger.
     REPRODUCED = "reproduced at small scale"
     NOT_REPRODUCED = "not reproduced at small scale"
+    #: A numbered equation that defines something; its checks show the code computes it.
+    DEFINITION = "definition"
 
 
 #: The statuses a measured claim can earn.

@@ -3,12 +3,15 @@
 from __future__ import annotations
 
 import os
-import tempfile
 from pathlib import Path
 
+from tabular.sweep import write_atomic
+
+from .equations import EQUATIONS
 from .runner import LedgerResult
 
-__all__ = ["evidence_line", "table", "summary_line", "claims_markdown", "write_claims_md"]
+__all__ = ["evidence_line", "table", "summary_line", "coverage_line", "coverage_markdown",
+           "claims_markdown", "write_claims_md"]
 
 
 def _fmt_ratio(x: float | None) -> str:
@@ -58,6 +61,35 @@ def summary_line(res: LedgerResult) -> str:
     )
 
 
+def coverage_line(res: LedgerResult) -> str:
+    """The coverage of the thesis's numbered equations by the whole ledger (one line; empty
+    when ``res`` carries no coverage)."""
+    return "" if res.coverage is None else res.coverage.line()
+
+
+def coverage_markdown(res: LedgerResult) -> list[str]:
+    """The coverage section of ``paper/claims.md``: the line, then one row per equation."""
+    if res.coverage is None:
+        return []
+    by = dict(res.coverage.by_equation)
+    out = [
+        "## Coverage of the numbered equations",
+        "",
+        res.coverage.line() + ".",
+        "",
+        "An entry covers the equations its reference cites (`proofs_check.equations`).",
+        "",
+        "| Eq. | section | what it is | kind | entries |",
+        "|---|---|---|---|---|",
+    ]
+    for e in EQUATIONS:
+        ids = ", ".join(f"`{i}`" for i in by[e.number]) or "none yet"
+        what = e.what.replace("|", "\\|")
+        out.append(f"| {e.number} | {e.section} | {what} | {e.kind} | {ids} |")
+    out.append("")
+    return out
+
+
 def claims_markdown(res: LedgerResult) -> str:
     """``paper/claims.md``: per claim, statement, earned status, evidence; then the errata.
 
@@ -70,7 +102,9 @@ def claims_markdown(res: LedgerResult) -> str:
         "",
         "Every mathematical claim of the thesis, checked by computation (symbolic, property-based,",
         "adversarial, Monte Carlo, proof-step audit). A status is reported only when every check",
-        "of the claim passed; otherwise the claim reads *check failed*.",
+        "of the claim passed; otherwise the claim reads *check failed*. An entry with the status",
+        "*definition* records a numbered equation that defines something; its checks compute",
+        "that the code implementing it agrees with the printed formula.",
         f"Profile: `{res.profile}`.",
         "",
         "| id | thesis | status | checks |",
@@ -95,6 +129,7 @@ def claims_markdown(res: LedgerResult) -> str:
         for e in c.evidence:
             out.append(f"- {evidence_line(e)}")
         out.append("")
+    out += coverage_markdown(res)
     errata = [c for c in res.claims if c.erratum]
     ours = [c for c in res.claims if c.ours]
     out.append("## Errata")
@@ -115,16 +150,8 @@ def claims_markdown(res: LedgerResult) -> str:
 
 
 def write_claims_md(res: LedgerResult, path: str | os.PathLike = "paper/claims.md") -> Path:
-    """Write :func:`claims_markdown` atomically (temporary file, then ``os.replace``)."""
+    """Write :func:`claims_markdown` atomically (:func:`tabular.sweep.write_atomic`)."""
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", dir=path.parent)
-    try:
-        with os.fdopen(fd, "w") as f:
-            f.write(claims_markdown(res))
-        os.chmod(tmp, 0o644)
-        os.replace(tmp, path)
-    except BaseException:
-        Path(tmp).unlink(missing_ok=True)
-        raise
+    write_atomic(path, claims_markdown(res))  # the mode follows the umask
     return path

@@ -13,6 +13,7 @@ from typing import Any
 
 from tabular.sweep import write_atomic
 
+from .equations import Coverage, coverage
 from .ledger import (
     MEASURED_STATUSES,
     PROFILES,
@@ -56,9 +57,13 @@ class ClaimResult:
 
 @dataclass(frozen=True)
 class LedgerResult:
+    """The claims run (in ledger order) and, as ``coverage``, which entries of the whole ledger
+    (not only the claims run) cover each numbered equation (:mod:`proofs_check.equations`)."""
+
     profile: str
     seconds: float
     claims: tuple[ClaimResult, ...] = field(default_factory=tuple)
+    coverage: Coverage | None = None
 
     @property
     def failed(self) -> list[ClaimResult]:
@@ -75,6 +80,7 @@ class LedgerResult:
             "profile": self.profile,
             "counts": self.counts(),
             "claims": [c.to_dict() for c in self.claims],
+            "coverage": None if self.coverage is None else self.coverage.to_dict(),
         }
 
 
@@ -228,4 +234,4 @@ def run_ledger(
                 evidence=tuple(ev),
             )
         )
-    return LedgerResult(prof.name, time.perf_counter() - t0, tuple(out))
+    return LedgerResult(prof.name, time.perf_counter() - t0, tuple(out), coverage(all_claims()))

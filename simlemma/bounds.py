@@ -20,7 +20,10 @@ ones but add only non-negative terms, so that a tiny bound keeps full relative a
 docstring states the printed formula and the form used. No function returns NaN.
 
 The registry :data:`BOUND_INFO` (and the name -> function map :data:`BOUNDS`) lists every bound
-with its thesis reference; the command-line table and the tightness witnesses use it.
+with its thesis reference and its family's sharp bound; the command-line table and the
+tightness witnesses use it. The sharp bounds (the exact suprema, in every regime) are defined in
+:mod:`simlemma.sharp` and re-exported here; the shared checks and kernels are in
+``simlemma._bound_kernels``.
 """
 
 from __future__ import annotations
@@ -32,13 +35,33 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike
 
-from tabular._validation import (
-    as_float_array,
-    check_distribution_rows,
-    check_eps_t,
-    check_gamma,
-    check_integer,
-    check_range,
+from tabular._validation import as_float_array, check_distribution_rows
+
+from ._bound_kernels import (
+    _EPS_R_HINT,
+    _EPS_R_VMAX_HINT,
+    Bound,
+    _all_scalar,
+    _broadcast,
+    _discounted_args,
+    _drift_args,
+    _finite_args,
+    _l1_drift_kernel,
+    _options_args,
+    _options_kernel,
+    _pow1m,
+    _result,
+    _tight_finite_kernel,
+    _tight_kernel,
+    _tight_vmax_kernel,
+)
+from .sharp import (
+    l1_drift_sharp,
+    optimal_policy_loss_sharp,
+    options_sharp,
+    sharp,
+    sharp_finite,
+    sharp_vmax,
 )
 
 __all__ = [
@@ -51,146 +74,22 @@ __all__ = [
     "l1_drift",
     "l1_drift_from_overlap",
     "optimal_policy_loss",
+    "optimal_policy_loss_sharp",
     "options_classic",
+    "options_sharp",
     "options_tight",
     "overlap",
     "overlap_drift",
     "overlap_mass",
+    "sharp",
+    "sharp_finite",
+    "sharp_vmax",
+    "l1_drift_sharp",
     "tight",
     "tight_finite",
     "tight_vmax",
 ]
 
-#: Number of terms of the alternating series used by :func:`tight_finite` when
-#: ``H * eps_t / 2 <= 1``; the truncation error is below ``4 / 21!`` relative (see
-#: :func:`_geometric_sums`).
-_SERIES_TERMS = 20
-
-#: Return type of every bound: a float for scalar input, an ndarray otherwise.
-Bound = float | np.ndarray
-
-_EPS_R_HINT = " (eps_r is a sup-norm reward error; rewards lie in [0, r_max])"
-_EPS_R_VMAX_HINT = " (eps_r is a sup-norm reward error; rewards lie in [0, v_max])"
-_OPTIONS_EPS_T_HINT = (
-    " (for the options bounds eps_t is a PER-ENTRY bound |P^o[s, s'] - P^o_hat[s, s']| on "
-    "multi-time transition models, whose entries lie in [0, gamma], so 0 <= eps_t <= gamma)"
-)
-
-
-# --------------------------------------------------------------------------------------------
-# Validation and numerics helpers (internal: they trust their inputs).
-# --------------------------------------------------------------------------------------------
-
-
-def _all_scalar(*args: object) -> bool:
-    return all(np.ndim(a) == 0 for a in args)
-
-
-def _broadcast(**arrays: np.ndarray) -> list[np.ndarray]:
-    """``np.broadcast_arrays`` with an error that names the arguments and their shapes."""
-    try:
-        return list(np.broadcast_arrays(*arrays.values()))
-    except ValueError:
-        shapes = ", ".join(f"{k} {np.shape(v)}" for k, v in arrays.items())
-        raise ValueError(f"arguments cannot be broadcast together: {shapes}") from None
-
-
-def _finite_float_args(**args: object) -> dict[str, np.ndarray]:
-    """Convert each argument to float64 (naming it if it is NaN/inf), then check broadcasting."""
-    arrs = {k: as_float_array(v, k) for k, v in args.items()}
-    _broadcast(**arrs)
-    return arrs
-
-
-def _check_r_max(r_max: object, name: str = "r_max") -> np.ndarray:
-    return check_range(r_max, name, 0.0, None, lo_open=True)
-
-
-def _check_eps_r(eps_r: object, upper: np.ndarray, hint: str) -> np.ndarray:
-    return check_range(eps_r, "eps_r", 0.0, upper, hint=hint)
-
-
-def _result(value: np.ndarray, scalar: bool, func: str) -> float | np.ndarray:
-    """Return ``value`` as a float (scalar inputs) or an ndarray; refuse NaN or overflow."""
-    value = np.asarray(value, dtype=np.float64)
-    if not np.all(np.isfinite(value)):
-        # Unreachable for inputs of moderate size; the forms used never produce NaN, but
-        # astronomically large r_max / v_max or gamma within 1e-160 of 1 can overflow.
-        raise OverflowError(
-            f"{func}: the bound overflows float64 for these arguments (largest finite "
-            f"double is {np.finfo(np.float64).max:g})"
-        )
-    return float(value) if scalar else value
-
-
-def _discounted_args(gamma, eps_t, eps_r, upper, upper_name, hint):
-    """Validate ``(gamma, eps_t, eps_r, r_max | v_max)`` and broadcast them."""
-    _finite_float_args(gamma=gamma, eps_t=eps_t, eps_r=eps_r, **{upper_name: upper})
-    g = check_gamma(gamma)
-    et = check_eps_t(eps_t)
-    up = _check_r_max(upper, upper_name)
-    er = _check_eps_r(eps_r, up, hint)
-    return _broadcast(gamma=g, eps_t=et, eps_r=er, **{upper_name: up})
-
-
-def _log1m(x: np.ndarray) -> np.ndarray:
-    """``log(1 - x)`` for ``x`` in ``[0, 1]``, ``-inf`` at ``x = 1`` (no warning)."""
-    with np.errstate(divide="ignore"):
-        return np.log1p(-x)
-
-
-def _pow1m(x: np.ndarray, t: np.ndarray) -> np.ndarray:
-    """``(1 - x) ** t`` for ``x`` in ``[0, 1]``, integer ``t >= 0``, with ``0 ** 0 = 1``.
-
-    Evaluated as ``exp(t * log1p(-x))``: unlike ``(1 - x) ** t`` it does not round ``1 - x``
-    first, which would cost a relative error ``t * 1e-16`` for small ``x``.
-    """
-    with np.errstate(invalid="ignore"):
-        expo = np.where(t == 0, 0.0, t * _log1m(x))
-    return np.exp(expo)
-
-
-def _one_minus_pow1m(x: np.ndarray, t: np.ndarray) -> np.ndarray:
-    """``1 - (1 - x) ** t`` with full relative accuracy for small ``x``: ``-expm1(t log1p(-x))``."""
-    with np.errstate(invalid="ignore"):
-        expo = np.where(t == 0, 0.0, t * _log1m(x))
-    return -np.expm1(expo)
-
-
-def _geometric_sums(x: np.ndarray, h: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    r"""``S = sum_{t<H} (1-x)^t`` and ``D = H - S = sum_{t<H} (1 - (1-x)^t)``, both accurately.
-
-    ``x`` in ``[0, 1]``, ``h`` a float array of integers ``>= 1``. Let ``u = H x``.
-
-    * ``u <= 1``: ``D`` by its binomial series, from
-      :math:`S = (1 - (1-x)^H)/x = \sum_{k \ge 1} (-1)^{k+1} \binom{H}{k} x^{k-1}`, hence
-      :math:`D = \sum_{k=2}^{H} (-1)^k \binom{H}{k} x^{k-1}`. Successive terms shrink by at
-      least ``u / (k + 1)``, so the alternating sum loses no accuracy, and stopping after
-      ``k = 20`` leaves a relative error below ``4 / 21!`` of the leading term ``C(H, 2) x``.
-      Then ``S = H - D`` (no cancellation: ``D <= H u / 2 <= H / 2``). This branch covers
-      ``x = 0`` (``D = 0``, ``S = H``) exactly.
-    * ``u > 1``: the closed form ``S = -expm1(H log1p(-x)) / x`` (``S = 1`` at ``x = 1``) and
-      ``D = H - S``; here ``S / H <= (1 - e^{-u}) / u < 0.64``, so the subtraction loses less
-      than two bits.
-    """
-    u = h * x
-    small = u <= 1.0
-    xs = np.where(small, x, 0.0)
-    term = 0.5 * h * (h - 1.0) * xs
-    d_series = term
-    for k in range(3, _SERIES_TERMS + 1):
-        # C(H, k) x^(k-1) = C(H, k-1) x^(k-2) * (H - k + 1) / k * x, with alternating sign;
-        # the factor (H - k + 1) is 0 once k > H, which ends the finite sum exactly.
-        term = term * (-(h - (k - 1.0)) / k) * xs
-        d_series = d_series + term
-    xl = np.where(small, 1.0, x)
-    s_closed = _one_minus_pow1m(xl, h) / xl
-    s = np.where(small, h - d_series, s_closed)
-    d = np.where(small, d_series, h - s_closed)
-    return s, d
-
-
-# --------------------------------------------------------------------------------------------
 # Discounted bounds (Sec. 4.1, 4.2, appendix B.1).
 # --------------------------------------------------------------------------------------------
 
@@ -291,10 +190,9 @@ def tight(gamma: ArrayLike, eps_t: ArrayLike, eps_r: ArrayLike, r_max: ArrayLike
     """
     scalar = _all_scalar(gamma, eps_t, eps_r, r_max)
     g, et, er, r = _discounted_args(gamma, eps_t, eps_r, r_max, "r_max", _EPS_R_HINT)
-    one_m_g = 1.0 - g
-    gx = g * (0.5 * et)
-    value = er / one_m_g + (r - er) * gx / (one_m_g * (one_m_g + gx))
-    return _result(value, scalar, "tight")
+    return _result(_tight_kernel(g, et, er, r), scalar, "tight")
+
+
 
 
 def classic_vmax(gamma: ArrayLike, eps_t: ArrayLike, eps_r: ArrayLike, v_max: ArrayLike) -> Bound:
@@ -399,9 +297,9 @@ def tight_vmax(gamma: ArrayLike, eps_t: ArrayLike, eps_r: ArrayLike, v_max: Arra
     """
     scalar = _all_scalar(gamma, eps_t, eps_r, v_max)
     g, et, er, v = _discounted_args(gamma, eps_t, eps_r, v_max, "v_max", _EPS_R_VMAX_HINT)
-    gx = g * (0.5 * et)
-    value = (er + gx * v) / ((1.0 - g) + gx)
-    return _result(value, scalar, "tight_vmax")
+    return _result(_tight_vmax_kernel(g, et, er, v), scalar, "tight_vmax")
+
+
 
 
 # --------------------------------------------------------------------------------------------
@@ -409,13 +307,6 @@ def tight_vmax(gamma: ArrayLike, eps_t: ArrayLike, eps_r: ArrayLike, v_max: Arra
 # --------------------------------------------------------------------------------------------
 
 
-def _finite_args(horizon, eps_t, eps_r, r_max):
-    _finite_float_args(horizon=horizon, eps_t=eps_t, eps_r=eps_r, r_max=r_max)
-    h = check_integer(horizon, "horizon", 1).astype(np.float64)
-    et = check_eps_t(eps_t)
-    r = _check_r_max(r_max)
-    er = _check_eps_r(eps_r, r, _EPS_R_HINT)
-    return _broadcast(horizon=h, eps_t=et, eps_r=er, r_max=r)
 
 
 def classic_finite(
@@ -511,9 +402,9 @@ def tight_finite(
     """
     scalar = _all_scalar(horizon, eps_t, eps_r, r_max)
     h, et, er, r = _finite_args(horizon, eps_t, eps_r, r_max)
-    _, d = _geometric_sums(0.5 * et, h)
-    value = er * h + (r - er) * d
-    return _result(value, scalar, "tight_finite")
+    return _result(_tight_finite_kernel(h, et, er, r), scalar, "tight_finite")
+
+
 
 
 # --------------------------------------------------------------------------------------------
@@ -521,16 +412,6 @@ def tight_finite(
 # --------------------------------------------------------------------------------------------
 
 
-def _options_args(gamma, eps_t, eps_r, n_states, r_max):
-    _finite_float_args(gamma=gamma, eps_t=eps_t, eps_r=eps_r, n_states=n_states, r_max=r_max)
-    g = check_gamma(gamma)
-    et = check_range(eps_t, "eps_t", 0.0, g, hint=_OPTIONS_EPS_T_HINT)
-    n = check_integer(n_states, "n_states", 2).astype(np.float64)
-    r = _check_r_max(r_max)
-    er = _check_eps_r(
-        eps_r, r, " (eps_r is a sup-norm error on multi-time option rewards in [0, r_max])"
-    )
-    return _broadcast(gamma=g, eps_t=et, eps_r=er, n_states=n, r_max=r)
 
 
 def options_classic(
@@ -643,10 +524,9 @@ def options_tight(
     """
     scalar = _all_scalar(gamma, eps_t, eps_r, n_states, r_max)
     g, et, er, n, r = _options_args(gamma, eps_t, eps_r, n_states, r_max)
-    one_m_g = 1.0 - g
-    b = (n - 1.0) * et
-    value = er / one_m_g + (r - er) * b / (one_m_g * (one_m_g + b))
-    return _result(value, scalar, "options_tight")
+    return _result(_options_kernel(g, (n - 1.0) * et, er, r), scalar, "options_tight")
+
+
 
 
 # --------------------------------------------------------------------------------------------
@@ -806,11 +686,6 @@ def overlap_mass(p: ArrayLike, p_hat: ArrayLike) -> Bound:
     return float(mass) if mass.ndim == 0 else mass
 
 
-def _drift_args(eps_t, t):
-    _finite_float_args(eps_t=eps_t, t=t)
-    et = check_eps_t(eps_t)
-    steps = check_integer(t, "t", 0).astype(np.float64)
-    return _broadcast(eps_t=et, t=steps)
 
 
 def overlap_drift(eps_t: ArrayLike, t: ArrayLike) -> Bound:
@@ -908,8 +783,7 @@ def l1_drift_from_overlap(eps_t: ArrayLike, t: ArrayLike) -> Bound:
     """
     scalar = _all_scalar(eps_t, t)
     et, steps = _drift_args(eps_t, t)
-    value = np.minimum(2.0 * _one_minus_pow1m(0.5 * et, steps), steps * et)
-    return _result(value, scalar, "l1_drift_from_overlap")
+    return _result(_l1_drift_kernel(et, steps), scalar, "l1_drift_from_overlap")
 
 
 # --------------------------------------------------------------------------------------------
@@ -935,7 +809,12 @@ class BoundInfo:
         ``"discounted"`` (R_MAX premises), ``"v_max"``, ``"finite-horizon"``, ``"options"``,
         ``"policy-loss"`` or ``"drift"``; bounds of one family take the same arguments.
     kind : str
-        ``"classic"`` (the earlier, linearised bound) or ``"tight"`` (the thesis's bound).
+        ``"classic"`` (the earlier, linearised bound), ``"tight"`` (the thesis's bound) or
+        ``"sharp"`` (the exact supremum under the family's premises, our result).
+    sharp : str
+        Name of the family's sharp bound (for the drift family's overlap lower bound, Eq. 4.10,
+        itself: it is attained). A bound and its sharp counterpart take the same positional
+        arguments.
     """
 
     name: str
@@ -944,6 +823,7 @@ class BoundInfo:
     description: str
     family: str
     kind: str
+    sharp: str
 
 
 #: Every bound of chapter 4 and appendix B, in the order of the thesis.
@@ -955,6 +835,7 @@ BOUND_INFO: tuple[BoundInfo, ...] = (
         description="original simulation lemma: eps_r/(1-g) + g eps_t r_max/(2(1-g)^2)",
         family="discounted",
         kind="classic",
+        sharp="sharp",
     ),
     BoundInfo(
         name="tight",
@@ -963,6 +844,7 @@ BOUND_INFO: tuple[BoundInfo, ...] = (
         description="tight simulation lemma: r_max/(1-g) - (r_max-eps_r)/(1-g(1-eps_t/2))",
         family="discounted",
         kind="tight",
+        sharp="sharp",
     ),
     BoundInfo(
         name="classic_vmax",
@@ -971,6 +853,7 @@ BOUND_INFO: tuple[BoundInfo, ...] = (
         description="classic lemma with known V_MAX: (eps_r + g eps_t v_max/2)/(1-g)",
         family="v_max",
         kind="classic",
+        sharp="sharp_vmax",
     ),
     BoundInfo(
         name="tight_vmax",
@@ -979,6 +862,7 @@ BOUND_INFO: tuple[BoundInfo, ...] = (
         description="V_MAX-dependent bound: (eps_r + g eps_t v_max/2)/(1-g(1-eps_t/2))",
         family="v_max",
         kind="tight",
+        sharp="sharp_vmax",
     ),
     BoundInfo(
         name="classic_finite",
@@ -987,6 +871,7 @@ BOUND_INFO: tuple[BoundInfo, ...] = (
         description="classic finite-horizon lemma: eps_r H + eps_t r_max H(H-1)/4",
         family="finite-horizon",
         kind="classic",
+        sharp="sharp_finite",
     ),
     BoundInfo(
         name="tight_finite",
@@ -995,6 +880,7 @@ BOUND_INFO: tuple[BoundInfo, ...] = (
         description="tight finite-horizon lemma: H r_max - (r_max-eps_r)(2/eps_t)(1-(1-eps_t/2)^H)",
         family="finite-horizon",
         kind="tight",
+        sharp="sharp_finite",
     ),
     BoundInfo(
         name="options_classic",
@@ -1003,6 +889,7 @@ BOUND_INFO: tuple[BoundInfo, ...] = (
         description="options, per-entry eps_t: (eps_r + |S| eps_t r_max)/(1-g)^2",
         family="options",
         kind="classic",
+        sharp="options_sharp",
     ),
     BoundInfo(
         name="options_tight",
@@ -1011,6 +898,7 @@ BOUND_INFO: tuple[BoundInfo, ...] = (
         description="options, per-entry eps_t: r_max/(1-g) - (r_max-eps_r)/(1-g+(|S|-1)eps_t)",
         family="options",
         kind="tight",
+        sharp="options_sharp",
     ),
     BoundInfo(
         name="optimal_policy_loss",
@@ -1019,6 +907,7 @@ BOUND_INFO: tuple[BoundInfo, ...] = (
         description="loss of the estimate's optimal policy on the true MDP: 2 x the chosen bound",
         family="policy-loss",
         kind="tight",
+        sharp="optimal_policy_loss_sharp",
     ),
     BoundInfo(
         name="l1_drift",
@@ -1027,6 +916,7 @@ BOUND_INFO: tuple[BoundInfo, ...] = (
         description="L1 drift of t-step state distributions: t eps_t",
         family="drift",
         kind="classic",
+        sharp="l1_drift_sharp",
     ),
     BoundInfo(
         name="l1_drift_from_overlap",
@@ -1035,6 +925,7 @@ BOUND_INFO: tuple[BoundInfo, ...] = (
         description="L1 drift of t-step state distributions: 2(1-(1-eps_t/2)^t)",
         family="drift",
         kind="tight",
+        sharp="l1_drift_sharp",
     ),
     BoundInfo(
         name="overlap_drift",
@@ -1043,6 +934,62 @@ BOUND_INFO: tuple[BoundInfo, ...] = (
         description="lower bound on the overlap mass of t-step state distributions: (1-eps_t/2)^t",
         family="drift",
         kind="tight",
+        sharp="overlap_drift",
+    ),
+    # The exact suprema (our results; the ledger's beyond-* claims prove and check them).
+    BoundInfo(
+        name="sharp",
+        func=sharp,
+        reference="Theorem 1, Eq. 4.11 (sup; one state: ledger beyond-small-S)",
+        description="exact supremum under Theorem 1's premises: Eq. 4.11 (one state: eps_r/(1-g))",
+        family="discounted",
+        kind="sharp",
+        sharp="sharp",
+    ),
+    BoundInfo(
+        name="sharp_vmax",
+        func=sharp_vmax,
+        reference="Theorem 2, Eq. 4.13; ledger beyond-thm-2",
+        description="exact supremum under Theorem 2's premises: min(Eq. 4.13, v_max)",
+        family="v_max",
+        kind="sharp",
+        sharp="sharp_vmax",
+    ),
+    BoundInfo(
+        name="sharp_finite",
+        func=sharp_finite,
+        reference="appendix B.2 (sup)",
+        description="exact supremum over H undiscounted steps: appendix B.2's improved bound",
+        family="finite-horizon",
+        kind="sharp",
+        sharp="sharp_finite",
+    ),
+    BoundInfo(
+        name="options_sharp",
+        func=options_sharp,
+        reference="appendix B.3; ledger beyond-options",
+        description="options supremum: r_max/(1-g) - (r_max-eps_r)/(1-max(0, g-(|S|-1)eps_t))",
+        family="options",
+        kind="sharp",
+        sharp="options_sharp",
+    ),
+    BoundInfo(
+        name="optimal_policy_loss_sharp",
+        func=optimal_policy_loss_sharp,
+        reference="Sec. 4.1.5; ledger beyond-sec-4.1.5",
+        description="supremum of the estimate's optimal-policy loss: min(2 Eq. 4.11, V_MAX)",
+        family="policy-loss",
+        kind="sharp",
+        sharp="optimal_policy_loss_sharp",
+    ),
+    BoundInfo(
+        name="l1_drift_sharp",
+        func=l1_drift_sharp,
+        reference="Eq. 4.10 via Eq. 4.8 (sup)",
+        description="supremum of the L1 drift of t-step state distributions: 2(1-(1-eps_t/2)^t)",
+        family="drift",
+        kind="sharp",
+        sharp="l1_drift_sharp",
     ),
 )
 

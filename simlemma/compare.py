@@ -56,6 +56,12 @@ class BoundCheck:
         ``value - measured``; negative would mean the bound is violated.
     ratio : float
         ``measured / value`` (1 means the bound is attained; 0 when the bound is 0).
+    sharp : float
+        The family's sharp bound (:mod:`simlemma.bounds` ``sharp*``: the exact supremum over
+        every pair of models of this size within the same premises), never above ``value``.
+    sharp_slack : float
+        ``sharp - measured``: how far this pair is from the worst pair its premises allow
+        (``value - sharp`` of the slack is the printed bound's own looseness).
     """
 
     name: str
@@ -65,6 +71,8 @@ class BoundCheck:
     measured: float
     slack: float
     ratio: float
+    sharp: float
+    sharp_slack: float
 
     @property
     def holds(self) -> bool:
@@ -165,7 +173,9 @@ def _bound_info(name: str) -> str:
     return ""
 
 
-def _check(name: str, premises: str, value: float, measured: float) -> BoundCheck:
+def _check(
+    name: str, premises: str, value: float, measured: float, sharp: float
+) -> BoundCheck:
     value = float(value)
     ratio = measured / value if value > 0 else 0.0
     return BoundCheck(
@@ -176,6 +186,8 @@ def _check(name: str, premises: str, value: float, measured: float) -> BoundChec
         measured=float(measured),
         slack=value - float(measured),
         ratio=float(ratio),
+        sharp=float(sharp),
+        sharp_slack=float(sharp) - float(measured),
     )
 
 
@@ -221,7 +233,9 @@ def compare(
     -------
     CompareResult
         Premises, exact gaps, and every applicable bound with its slack against the measured
-        maximum gap, once from the policy's own premises and once from the uniform ones.
+        maximum gap, once from the policy's own premises and once from the uniform ones; each
+        check also carries its family's sharp bound (the exact supremum for models with this
+        many states under the same premises) and the slack against it.
 
         * Discounted: ``classic`` (Eq. 4.4), ``tight`` (Theorem 1), ``classic_vmax`` and
           ``tight_vmax`` (Theorem 2), and ``optimal_policy_loss`` (Sec. 4.1.5, twice the tight
@@ -285,18 +299,20 @@ def _compare_discounted(
         ("uniform", eps_t, eps_r, v_max),
     ):
         er_r = min(er, r_top)
-        checks.append(_check("classic", premises, _bounds.classic(g, et, er_r, r_top), max_gap))
-        checks.append(_check("tight", premises, _bounds.tight(g, et, er_r, r_top), max_gap))
+        sharp = _bounds.sharp(g, et, er_r, r_top, n_states=S)
+        for name in ("classic", "tight"):
+            value = _bounds.BOUNDS[name](g, et, er_r, r_top)
+            checks.append(_check(name, premises, value, max_gap, sharp))
         if vm > 0:
             er_v = min(er, vm)
-            checks.append(
-                _check("classic_vmax", premises, _bounds.classic_vmax(g, et, er_v, vm), max_gap)
-            )
-            checks.append(
-                _check("tight_vmax", premises, _bounds.tight_vmax(g, et, er_v, vm), max_gap)
-            )
-    loss_bound = _bounds.optimal_policy_loss(g, eps_t, min(eps_r, r_top), r_top, bound="tight")
-    checks.append(_check("optimal_policy_loss", "uniform", loss_bound, max_loss))
+            sharp_v = _bounds.sharp_vmax(g, et, er_v, vm, n_states=S)
+            for name in ("classic_vmax", "tight_vmax"):
+                value = _bounds.BOUNDS[name](g, et, er_v, vm)
+                checks.append(_check(name, premises, value, max_gap, sharp_v))
+    er_r = min(eps_r, r_top)
+    loss_bound = _bounds.optimal_policy_loss(g, eps_t, er_r, r_top, bound="tight")
+    loss_sharp = _bounds.optimal_policy_loss_sharp(g, eps_t, er_r, r_top)
+    checks.append(_check("optimal_policy_loss", "uniform", loss_bound, max_loss, loss_sharp))
     return CompareResult(
         setting="discounted",
         gamma=g,
@@ -340,9 +356,10 @@ def _compare_finite(
     checks: list[BoundCheck] = []
     for premises, et, er in (("policy", eps_t_pi, eps_r_pi), ("uniform", eps_t, eps_r)):
         er_r = min(er, r_top)
+        sharp = _bounds.sharp_finite(H, et, er_r, r_top, n_states=S)
         for name in ("classic_finite", "tight_finite"):
             value = _bounds.BOUNDS[name](H, et, er_r, r_top)
-            checks.append(_check(name, premises, value, max_gap))
+            checks.append(_check(name, premises, value, max_gap, sharp))
     return CompareResult(
         setting="finite_horizon",
         gamma=None,
@@ -404,9 +421,10 @@ def _compare_options(
     checks: list[BoundCheck] = []
     for premises, et, er in (("policy", eps_t_pi, eps_r_pi), ("uniform", eps_t, eps_r)):
         er_r = min(er, r_top)
+        sharp = _bounds.options_sharp(g, et, er_r, max(n_eff, 2), r_top)
         for name in ("options_classic", "options_tight"):
             value = _bounds.BOUNDS[name](g, et, er_r, max(n_eff, 2), r_top)
-            checks.append(_check(name, premises, value, max_gap))
+            checks.append(_check(name, premises, value, max_gap, sharp))
     return CompareResult(
         setting="options",
         gamma=g,

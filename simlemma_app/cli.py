@@ -15,6 +15,7 @@ import json
 import math
 import os
 import sys
+import warnings
 from collections.abc import Callable, Sequence
 from pathlib import Path
 from typing import Any, NoReturn
@@ -44,6 +45,98 @@ _COMMAND_MODULES = ("worst_case", "explore", "bench", "check", "paper", "deep", 
 
 class UsageError(Exception):
     """Bad command-line input; reported with exit status 2."""
+
+
+# ---------------------------------------------------------------- paths (checked up front)
+def _writable(directory: Path) -> bool:
+    """Whether files can be created in ``directory`` (a hook for the tests: root passes every
+    permission check, so an unwritable directory cannot be made for real there)."""
+    return os.access(directory, os.W_OK | os.X_OK)
+
+
+def _readable(path: Path) -> bool:
+    """Whether ``path`` can be read (a hook for the tests, as :func:`_writable`)."""
+    return os.access(path, os.R_OK)
+
+
+def _check_creatable(path: Path, shown: str) -> None:
+    """``path`` does not exist: its nearest existing ancestor must be a writable directory."""
+    for ancestor in path.parents:
+        if ancestor.exists():
+            if not ancestor.is_dir():
+                raise UsageError(f"{shown}: {str(ancestor)!r} is a file, not a directory")
+            if not _writable(ancestor):
+                raise UsageError(f"{shown}: directory {str(ancestor)!r} is not writable")
+            return
+
+
+def output_dir(path: str | os.PathLike[str], option: str) -> Path:
+    """Check, before any computation, that ``path`` (the value of ``option``) is a writable
+    directory or can be created as one; raises :class:`UsageError` naming both otherwise.
+
+    ``output_dir(args.out, "--out")`` returns ``Path(args.out)``; nothing is created.
+    """
+    p = Path(path)
+    shown = f"{option} {str(path)!r}"
+    if p.exists():
+        if not p.is_dir():
+            raise UsageError(f"{shown} exists and is not a directory")
+        if not _writable(p):
+            raise UsageError(f"{shown}: directory is not writable")
+    else:
+        _check_creatable(p, shown)
+    return p
+
+
+def output_file(path: str | os.PathLike[str], option: str) -> Path:
+    """Check, before any computation, that a file can be written at ``path`` (the value of
+    ``option``; written atomically, so its directory must be writable; missing parent
+    directories must be creatable); raises :class:`UsageError` naming both otherwise."""
+    p = Path(path)
+    shown = f"{option} {str(path)!r}"
+    if p.is_dir():
+        raise UsageError(f"{shown} is a directory, expected a file name")
+    if p.exists() or p.is_symlink():
+        if not _writable(p.parent):
+            raise UsageError(f"{shown}: directory {str(p.parent)!r} is not writable")
+    else:
+        _check_creatable(p, shown)
+    return p
+
+
+def load_npy(path: str | os.PathLike[str], label: str) -> np.ndarray:
+    """The array in the ``.npy`` file ``path`` (the value of ``label``), never unpickled; a
+    :class:`UsageError` naming both for a missing, unreadable, empty, truncated or non-``.npy``
+    file (an ``.npz`` archive, text) or an object array."""
+    p = input_file(path, label)
+    shown = f"{label} {str(path)!r}"
+    with open(p, "rb") as f:
+        magic = f.read(6)
+    if magic[:4] == b"PK\x03\x04":
+        raise UsageError(f"{shown} is an .npz archive, expected one .npy array (numpy.save)")
+    if magic != b"\x93NUMPY":
+        raise UsageError(f"{shown} is not an .npy file (numpy.save's format)")
+    try:
+        return np.load(p, allow_pickle=False)
+    except (OSError, ValueError, EOFError) as exc:
+        if "allow_pickle" in str(exc):
+            raise UsageError(f"{shown} holds an object (pickled) array, which is never loaded; "
+                             "save a numeric array") from exc  # fmt: skip
+        raise UsageError(f"{shown}: cannot read it as .npy: {exc}") from exc
+
+
+def input_file(path: str | os.PathLike[str], label: str) -> Path:
+    """``path`` (the value of ``label``) as an existing, readable regular file, or a
+    :class:`UsageError` saying which of those it is not."""
+    p = Path(path)
+    shown = f"{label} {str(path)!r}"
+    if p.is_dir():
+        raise UsageError(f"{shown} is a directory, expected a file")
+    if not p.exists():
+        raise UsageError(f"{label}: no such file {str(path)!r}")
+    if not _readable(p):
+        raise UsageError(f"{shown} is not readable (permission denied)")
+    return p
 
 
 class _Parser(argparse.ArgumentParser):
@@ -112,12 +205,17 @@ def _bound_rows(args: argparse.Namespace) -> list[dict[str, Any]]:
         ref: float | None,
         note: str = "",
     ) -> None:
+        sharp_name = info[name].sharp
+        sharp = None if value is None else float(b.BOUNDS[sharp_name](**p))
         rows.append(
             {
                 "params": p,
                 "bound": name,
                 "reference": info[name].reference,
                 "value": value,
+                "sharp_bound": sharp_name,
+                "sharp": sharp,
+                "over_sharp": None if value is None or not sharp else value / sharp,
                 "compared_to": ref_name,
                 "ratio": None if value is None or not ref else value / ref,
                 "note": note,
@@ -133,6 +231,8 @@ def _bound_rows(args: argparse.Namespace) -> list[dict[str, Any]]:
             c = b.classic(**p)
             add(p, "classic", "classic", c, c)
             add(p, "tight", "classic", b.tight(**p), c)
+            loss = b.optimal_policy_loss(**p)
+            add(p, "optimal_policy_loss", "optimal_policy_loss", loss, loss)
     if args.v_max is not None:
         for p in grid(gamma=args.gamma, **err, v_max=args.v_max):
             cv = b.classic_vmax(**p)
@@ -160,7 +260,7 @@ def _print_bound_table(rows: list[dict[str, Any]]) -> None:
     keys: list[str] = []
     for r in rows:
         keys.extend(k for k in r["params"] if k not in keys)
-    head = [*keys, "bound", "value", "ratio", "vs", "thesis"]
+    head = [*keys, "bound", "value", "sharp", "value/sharp", "ratio", "vs", "thesis"]
     table = []
     for r in rows:
         table.append(
@@ -168,6 +268,8 @@ def _print_bound_table(rows: list[dict[str, Any]]) -> None:
                 *(_fmt(r["params"][k]) if k in r["params"] else "" for k in keys),
                 r["bound"],
                 "n/a" if r["value"] is None else _fmt(r["value"]),
+                "n/a" if r["sharp"] is None else _fmt(r["sharp"]),
+                "" if r["over_sharp"] is None else f"{r['over_sharp']:.4f}",
                 "" if r["ratio"] is None else f"{r['ratio']:.4f}",
                 r["compared_to"],
                 r["reference"],
@@ -180,6 +282,10 @@ def _print_bound_table(rows: list[dict[str, Any]]) -> None:
     notes = sorted({r["note"] for r in rows if r["note"]})
     for n in notes:
         print(f"note: {n}")
+    print(
+        "sharp = the exact supremum under the same premises (simlemma.bounds.sharp*, attained "
+        "by 'simlemma witness sharp*'); value/sharp = 1 where the printed bound is exact."
+    )
     print("ratio = value / the value of the bound named in 'vs' (same parameters).")
 
 
@@ -197,30 +303,44 @@ def cmd_witness(args: argparse.Namespace) -> int:
     from simlemma import witnesses as w
 
     kind = args.kind.replace("-", "_")
-    if kind == "tight":
-        wit = w.tight(args.gamma, args.eps_t, args.eps_r, args.r_max)
-    elif kind == "tight_vmax":
-        wit = w.tight_vmax(args.gamma, args.eps_t, args.eps_r, args.v_max)
-    elif kind == "tight_finite":
-        wit = w.tight_finite(args.horizon, args.eps_t, args.eps_r, args.r_max)
-    else:
-        wit = w.options_tight(args.gamma, args.eps_t, args.eps_r, args.n_states, args.r_max)
+    _, required, optional = WITNESS_SPECS[args.kind]
+    kwargs = {n: getattr(args, n) for n in (*required, *optional) if getattr(args, n) is not None}
+    wit = w.WITNESSES[kind](**kwargs)
     d = wit.to_dict()
     if args.json:
         print(json.dumps(d, indent=2))
         return 0
-    given = {k: getattr(args, k) for k in d["params"] if getattr(args, k, None) is not None}
+    given = {k: v for k, v in kwargs.items()}
     print(f"witness      {d['witness']}   ({d['reference']})")
     print("requested    " + ", ".join(f"{k}={v:g}" for k, v in given.items()) + "   (as given)")
-    print(f"start state  {d['start']}   policy {d['policy']}")
-    print(f"exact gap    {d['gap']:.10g}   (computed from the two models)")
+    pr = d["premises"]
+    if kind == "l1_drift_sharp":
+        print(f"start state  {d['start']}   steps t={d['params']['t']}")
+        print(f"exact L1     {d['distance']:.10g}   (from the chains' t-step distributions)")
+        print(f"bound        {d['bound']:.10g}")
+        print(f"rel. error   {d['relative_error']:.3g}")
+        print(
+            f"overlap      {d['overlap']:.10g}   Eq. 4.10's lower bound {d['overlap_bound']:.10g}"
+        )
+        print(f"measured     eps_t={pr['eps_t']:.6g}   (of the two chains built)")
+        with np.printoptions(precision=6, suppress=True):
+            print(f"chain[s, s'] =\n{wit.chain}\nchain_hat[s, s'] =\n{wit.chain_hat}")
+        return 0
+    policy = f"   policy {d['policy']}"
+    if "policy_hat" in d:
+        policy += f" (optimal in mdp), policy_hat {d['policy_hat']} (optimal in mdp_hat)"
+    print(f"start state  {d['start']}{policy}")
+    what = "loss V^policy - V^policy_hat in mdp" if "policy_hat" in d else "value gap"
+    print(f"exact gap    {d['gap']:.10g}   ({what}, computed from the two models)")
     print(f"bound        {d['bound']:.10g}")
     print(f"rel. error   {d['relative_error']:.3g}")
-    pr = d["premises"]
+    extra = ""
+    if "optimality_gap" in pr:
+        extra = f"  optimality gap {pr['optimality_gap']:.3g}"
     print(
         f"measured     eps_t={pr['eps_t']:.6g}  eps_r={pr['eps_r']:.6g}  rewards in "
         f"[{pr['reward_min']:.6g}, {pr['reward_max']:.6g}]  max value {pr['value_max']:.6g}"
-        "   (of the two models built)"
+        f"{extra}   (of the two models built)"
     )
     with np.printoptions(precision=6, suppress=True):
         for label in ("mdp", "mdp_hat"):
@@ -230,16 +350,62 @@ def cmd_witness(args: argparse.Namespace) -> int:
     return 0
 
 
+#: ``simlemma witness KIND``: (what it attains, required arguments, optional arguments).
+WITNESS_SPECS: dict[str, tuple[str, list[str], list[str]]] = {
+    "tight": ("Theorem 1 (Sec. 4.1.4)", ["gamma", "eps_t", "eps_r", "r_max"], []),
+    "tight-vmax": (
+        "Theorem 2 (Sec. 4.2.1); needs eps_r <= (1-gamma) v_max",
+        ["gamma", "eps_t", "eps_r", "v_max"],
+        [],
+    ),
+    "tight-finite": ("appendix B.2", ["horizon", "eps_t", "eps_r", "r_max"], []),
+    "options-tight": (
+        "appendix B.3.1; needs (n-1) eps_t <= gamma",
+        ["gamma", "eps_t", "eps_r", "n_states", "r_max"],
+        [],
+    ),
+    "sharp": (
+        "the sharp discounted bound (Eq. 4.11; one state: eps_r/(1-gamma))",
+        ["gamma", "eps_t", "eps_r", "r_max"],
+        ["n_states"],
+    ),
+    "sharp-vmax": (
+        "the sharp Theorem 2 bound min(Eq. 4.13, v_max), every eps_r",
+        ["gamma", "eps_t", "eps_r", "v_max"],
+        ["n_states"],
+    ),
+    "sharp-finite": (
+        "the sharp finite-horizon bound (appendix B.2)",
+        ["horizon", "eps_t", "eps_r", "r_max"],
+        ["n_states"],
+    ),
+    "options-sharp": (
+        "the sharp options bound, every eps_t (appendix B.3)",
+        ["gamma", "eps_t", "eps_r", "n_states", "r_max"],
+        [],
+    ),
+    "optimal-policy-loss-sharp": (
+        "the sharp optimal-policy loss min(2 Eq. 4.11, V_MAX) (Sec. 4.1.5)",
+        ["gamma", "eps_t", "eps_r", "r_max"],
+        ["v_max", "slack"],
+    ),
+    "l1-drift-sharp": (
+        "the sharp L1 drift 2(1-(1-eps_t/2)^t) and Eq. 4.10's overlap",
+        ["eps_t", "t"],
+        [],
+    ),
+}
+
+
 # ---------------------------------------------------------------- compare
 def _load_mdp(path: str, label: str):
     """An MDP (P, R, gamma), FiniteHorizonMDP (P, R, horizon) or OptionModel (P, R, gamma and
     kind='options') from an ``.npz`` file."""
     from tabular import MDP, FiniteHorizonMDP, OptionModel
 
-    p = Path(path)
-    if not p.is_file():
-        raise UsageError(f"{label}: no such file {path!r}")
+    p = input_file(path, label)
     import zipfile
+    import zlib
 
     if not zipfile.is_zipfile(p):  # np.load would talk about pickles for a text file
         raise UsageError(f"{label} {path!r} is not an .npz file (numpy.savez's zip of arrays)")
@@ -271,9 +437,13 @@ def _load_mdp(path: str, label: str):
             return MDP(data["P"], data["R"], scalar(data, "gamma"))
     except UsageError:
         raise
-    except (OSError, ValueError) as exc:
-        if isinstance(exc, ValueError):
-            raise ValueError(f"{label} {path!r}: {exc}") from exc
+    except (OSError, ValueError, TypeError, EOFError, zipfile.BadZipFile, zlib.error) as exc:
+        if "allow_pickle" in str(exc):  # never loaded: unpickling runs code
+            raise UsageError(f"{label} {path!r} holds an object (pickled) array, which is never "
+                             "loaded; save numeric arrays") from exc  # fmt: skip
+        if isinstance(exc, (ValueError, TypeError)):
+            kind = TypeError if isinstance(exc, TypeError) else ValueError
+            raise kind(f"{label} {path!r}: {exc}") from exc
         raise UsageError(f"{label}: cannot read {path!r} as .npz: {exc}") from exc
 
 
@@ -284,9 +454,7 @@ def cmd_compare(args: argparse.Namespace) -> int:
     m_hat = _load_mdp(args.model_hat, "M_HAT")
     policy = None
     if args.policy is not None:
-        if not Path(args.policy).is_file():
-            raise UsageError(f"--policy: no such file {args.policy!r}")
-        policy = np.load(args.policy, allow_pickle=False)
+        policy = load_npy(args.policy, "--policy")
     res = compare(m, m_hat, policy, r_max=args.r_max)
     if args.json:
         print(json.dumps(res.to_dict(), indent=2))
@@ -317,21 +485,40 @@ def cmd_compare(args: argparse.Namespace) -> int:
         print(f"{s:>5}  {_fmt(res.v[s]):>12}  {_fmt(res.v_hat[s]):>12}  {_fmt(res.gap[s]):>12}")
     if S > 20:
         print(f"... ({S - 20} more states; use --json)")
-    print("bound                premises  value        measured     slack        measured/bound")
-    for c in res.checks:
-        flag = "" if c.holds else "  VIOLATED"
-        print(
-            f"{c.name:<20} {c.premises:<9} {_fmt(c.value):<12} {_fmt(c.measured):<12} "
-            f"{_fmt(c.slack):<12} {c.ratio:.4f}{flag}"
-        )
+    head = ["bound", "premises", "value", "sharp", "measured", "slack", "sharp slack",
+            "measured/bound"]  # fmt: skip
+
+    def slack(x: float, scale: float) -> str:  # rounding-level slack (1e-12 relative) is 0
+        return _fmt(0.0 if abs(x) <= 1e-12 * scale else x)
+
+    table = [
+        [c.name, c.premises, _fmt(c.value), _fmt(c.sharp), _fmt(c.measured),
+         slack(c.slack, c.value), slack(c.sharp_slack, c.sharp),
+         f"{c.ratio:.4f}" + ("" if c.holds else "  VIOLATED")]  # fmt: skip
+        for c in res.checks
+    ]
+    widths = [max(len(x) for x in col) for col in zip(head, *table, strict=True)]
+    for line in (head, *table):
+        print("  ".join(x.ljust(w) for x, w in zip(line, widths, strict=True)).rstrip())
+    print(
+        "sharp = the exact supremum of the same quantity over every pair of models of this size "
+        "(for the policy loss: of any size) within the same premises; sharp slack = sharp - "
+        "measured (how far this pair is from the worst one), slack - sharp slack = how loose "
+        "the bound itself is; slacks below 1e-12 relative (rounding) print as 0."
+    )
     return 0
 
 
 # ---------------------------------------------------------------- figures
-def _figure_progress(name: str, seconds: float, paths: list[Path]) -> None:
-    """One stderr line per written figure: name, wall time, its files (``a.png, .pdf``)."""
-    files = ", ".join([str(paths[0]), *(p.suffix for p in paths[1:])])
-    print(f"{name:<16} {seconds:6.1f} s  {files}", file=sys.stderr, flush=True)
+def _figure_progress(width: int) -> Callable[[str, float, list[Path]], None]:
+    """One stderr line per written figure: name (padded to ``width``), wall time, its files
+    (``a.png, .pdf``), in aligned columns."""
+
+    def report(name: str, seconds: float, paths: list[Path]) -> None:
+        files = ", ".join([str(paths[0]), *(p.suffix for p in paths[1:])])
+        print(f"{name:<{width}}  {seconds:6.1f} s  {files}", file=sys.stderr, flush=True)
+
+    return report
 
 
 def _figures_help() -> dict[str, str]:
@@ -374,8 +561,10 @@ def cmd_figures(args: argparse.Namespace) -> int:
                 else f"no figure name in {args.only!r}"
             )
             raise UsageError(f"--only: {problem}; valid names: {', '.join(figures.FIGURES)}")
+    output_dir(args.out, "--out")
+    width = max(len(n) for n in (only or figures.FIGURES))
     start = time.perf_counter()
-    paths = figures.write_figures(args.out, only=only, on_written=_figure_progress)
+    paths = figures.write_figures(args.out, only=only, on_written=_figure_progress(width))
     n_figures = len({p.stem for p in paths})
     print(
         f"{n_figures} figure{'s' * (n_figures != 1)} ({len(paths)} files) in "
@@ -425,35 +614,33 @@ def build_parser() -> argparse.ArgumentParser:
 
     pw = sub.add_parser(
         "witness",
-        help="build the MDP pair that attains a tight bound",
-        description="Build the model pair attaining a tight bound, compute its exact value gap "
-        "from the models, and print it next to the bound; --json emits both models' arrays.",
+        help="build the MDP pair that attains a tight or sharp bound",
+        description="Build the model pair attaining a tight bound, or the sharp bound (the "
+        "exact supremum) of a family in every regime, compute its exact value gap from the "
+        "models, and print it next to the bound; --json emits both models' arrays.",
         epilog=SEE_NOTATION,
         formatter_class=fmt,
     )
     wsub = pw.add_subparsers(dest="kind", required=True, metavar="KIND")
-    specs = {
-        "tight": ("Theorem 1 (Sec. 4.1.4)", ["gamma", "eps_t", "eps_r", "r_max"]),
-        "tight-vmax": (
-            "Theorem 2 (Sec. 4.2.1); needs eps_r <= (1-gamma) v_max",
-            ["gamma", "eps_t", "eps_r", "v_max"],
-        ),
-        "tight-finite": ("appendix B.2", ["horizon", "eps_t", "eps_r", "r_max"]),
-        "options-tight": (
-            "appendix B.3.1; needs (n-1) eps_t <= gamma",
-            ["gamma", "eps_t", "eps_r", "n_states", "r_max"],
-        ),
-    }
     helps = {
         "gamma": (float, "discount in [0, 1)"),
         "eps_t": (float, "transition error: L1 in [0, 2] (options: per-entry, <= gamma)"),
-        "eps_r": (float, "reward error in [0, r_max]"),
+        "eps_r": (float, "reward error in [0, r_max] (or [0, v_max])"),
         "r_max": (float, "reward upper end (default 1)"),
         "v_max": (float, "value bound V_MAX > 0"),
         "horizon": (_int, "horizon H >= 1"),
-        "n_states": (_int, "number of abstract states n >= 2"),
+        "n_states": (_int, "number of states (options: n >= 2)"),
+        "t": (_int, "number of steps t >= 0"),
+        "slack": (float, "c is raised by slack >= 0, so policy_hat is strictly optimal"),
     }
-    for kind, (ref, names) in specs.items():
+    optional_helps = {
+        "n_states": "number of states >= 1 of the pair (default: 2; 1 gives the one-state "
+        "supremum)",
+        "v_max": "use Theorem 2's premises (values in [0, v_max]) instead of r_max",
+        "slack": "raise the estimate's reward c of action b by slack >= 0 (default 0, a tie): "
+        "policy_hat becomes strictly optimal and the loss falls short by slack/(1-g+g eps_t/2)",
+    }
+    for kind, (ref, names, optional) in WITNESS_SPECS.items():
         pk = wsub.add_parser(
             kind, help=ref, description=f"Witness for {ref}.", epilog=SEE_NOTATION,
             formatter_class=fmt,
@@ -465,6 +652,10 @@ def build_parser() -> argparse.ArgumentParser:
                 pk.add_argument(flag, type=typ, default=1.0, help=text)
             else:
                 pk.add_argument(flag, type=typ, required=True, help=text)
+        for name in optional:
+            pk.add_argument(
+                "--" + name.replace("_", "-"), type=helps[name][0], help=optional_helps[name]
+            )
         pk.add_argument("--json", action="store_true", help="emit models, gap and bound as JSON")
         pk.set_defaults(func=cmd_witness)
 
@@ -510,6 +701,12 @@ def main(argv: Sequence[str] | None = None) -> int:
     """Entry point of the ``simlemma`` console script; returns the exit status."""
     parser = build_parser()
     args = parser.parse_args(argv)
+    # loky restarts a worker whose memory grew past its leak threshold (a worker that imported
+    # torch for a measured claim does) after the worker finished its task, and warns; no job is
+    # lost or repeated, so the warning is noise to a user of the command.
+    warnings.filterwarnings(
+        "ignore", message="A worker stopped while some jobs were given", category=UserWarning
+    )
     try:
         return int(args.func(args))
     except BrokenPipeError:  # the reader went away (`simlemma bounds ... | head`): not an error

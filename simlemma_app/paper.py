@@ -71,7 +71,7 @@ FIGURE_RULES: tuple[tuple[tuple[str, ...], tuple[str, ...]], ...] = (
     (("sec-4.1.6", "sec-B.3*", "beyond-options"), ("options",)),
     (("sec-6.*", "eq-6.*", "eq-D.*"), ("optimism",)),
     (("sec-3.1*", "sec-A.1*", "eq-A.1"), ("cfn-variance",)),
-    (("eq-5.*", "sec-5.1.1", "alg-2"), ("knownness",)),
+    (("eq-5.[0-9]", "eq-5.10", "sec-5.1.1", "alg-2"), ("knownness",)),  # not 5.11 (shaping)
     (("fig-6.1-*", "sec-6.2.2-bounded"), ("validate-vmi-vs-bbe",)),
     (("fig-3.*", "fig-A.*"), ("validate-cfn-counts",)),
     (("fig-5.*",), ("validate-doie-coverage",)),
@@ -112,13 +112,17 @@ _CHAPTERS: dict[str, str] = {
 }
 
 _SECTIONS: dict[str, str] = {
+    "2.1.4": "Q-Learning and Model-Free Reinforcement Learning",
     "2.2": "Tabular Reinforcement Learning",
     "2.2.3": "Count-Based Methods for Optimism",
+    "2.3.1": "Generalizing Reinforcement Learning with Function Approximation",
+    "2.3.5": "Bonus-Based Exploration in Deep RL",
     "3.1": "Coin Flip Networks",
     "3.1.1": "Counts from the Rademacher Distribution",
     "3.1.2": "Estimating Counts for a State via Multiple Coin Flips",
     "3.1.3": "Predicting Counts for Multiple States",
     "3.1.4": "Generalizing Outside the Training Data",
+    "3.1.5": "Improving Predictions for Novel States",
     "4.1": "An Improved Simulation Lemma",
     "4.1.1": "Original Simulation Lemma",
     "4.1.2": "Bounding Probability Distance",
@@ -294,6 +298,14 @@ def _plan(res: LedgerResult, figures_dir: Path, out_dir: Path) -> _Plan:
     )
 
 
+def _coverage_text(res: LedgerResult) -> str:
+    """The coverage of the numbered equations (:mod:`proofs_check.equations`), as a sentence."""
+    line = res.coverage.line() if res.coverage is not None else ""
+    return ("Coverage of the thesis's numbered equations by the ledger (an entry covers the "
+            "equations its reference cites; an entry with the status 'definition' checks the "
+            f"code implementing a defining equation against the printed formula): {line}.")
+
+
 def _status(c: ClaimResult) -> str:
     return c.status if c.ok else f"{c.status} (claimed: {c.claimed})"
 
@@ -447,6 +459,8 @@ def report_markdown(
         out += [f"- {_md(evidence_line(ev))}" for ev in c.evidence] + [""]
     out += ["## Summary of statuses", "", "| status | claims |", "|---|---|"]
     out += [f"| {_md_cell(s)} | {n} |" for s, n in _counts(plan.claims)]
+    if res.coverage is not None:
+        out += ["", _md(_coverage_text(res))]
     out += ["", "| id | thesis | status |", "|---|---|---|"]
     for c in sorted(plan.claims, key=_order(plan)):
         ours_tag = " (ours)" if c.ours else ""
@@ -703,6 +717,10 @@ def report_latex(
         r"\bottomrule",
         r"\end{tabular}",
         "",
+    ]
+    if res.coverage is not None:
+        out += [e(_coverage_text(res)), ""]
+    out += [
         r"\begin{longtable}{@{}p{0.24\linewidth}p{0.38\linewidth}p{0.32\linewidth}@{}}",
         r"\toprule",
         r"id & thesis & status \\",

@@ -9,7 +9,7 @@ from hypothesis import strategies as st
 import tabular
 from proofs_check import adversarial as adv
 from proofs_check.claims import c04_9_beyond as beyond
-from simlemma import bounds, premises
+from simlemma import bounds, premises, witnesses
 
 _fin = {"allow_nan": False, "allow_infinity": False}
 _ROUND = 1e-9
@@ -77,12 +77,13 @@ def test_search_is_far_below_classic_at_large_misspecification():
 def test_vmax_witness_attains_v_max_when_eq_4_13_exceeds_it(gamma, eps_t, v_max, u):
     low = (1.0 - gamma) * v_max
     eps_r = low + u * (v_max - low)
-    m, mh = beyond.vmax_witness(gamma, v_max)
-    gap = float(tabular.value_gap(m, mh, [0])[0])
-    np.testing.assert_allclose(gap, beyond.sup_vmax(gamma, eps_t, eps_r, v_max), rtol=1e-12)
+    w = witnesses.sharp_vmax(gamma, eps_t, eps_r, v_max)
+    m, mh = w.mdp, w.mdp_hat
+    gap = float(tabular.value_gap(m, mh, w.policy)[0])
+    np.testing.assert_allclose(gap, bounds.sharp_vmax(gamma, eps_t, eps_r, v_max), rtol=1e-12)
     assert bounds.tight_vmax(gamma, eps_t, eps_r, v_max) >= v_max * (1 - 1e-12)
     assert premises.reward_error(m, mh) <= eps_r * (1 + 1e-12)
-    assert premises.transition_error(m, mh) == 0.0
+    assert premises.transition_error(m, mh) <= eps_t + 1e-15
 
 
 @pytest.mark.claim("beyond-thm-2")
@@ -96,7 +97,7 @@ def test_vmax_search_respects_premises_and_closed_form(eps_r):
         assert v.max() <= v_max * (1 + 1e-9) and m.R.min() >= 0
     assert premises.transition_error(r.mdp, r.mdp_hat) <= eps_t + 1e-12
     assert premises.reward_error(r.mdp, r.mdp_hat) <= eps_r + 1e-12
-    closed = beyond.sup_vmax(gamma, eps_t, eps_r, v_max)
+    closed = bounds.sharp_vmax(gamma, eps_t, eps_r, v_max)
     assert 0.999 * closed <= r.gap <= closed * (1 + _ROUND)
 
 
@@ -106,10 +107,13 @@ def test_vmax_search_respects_premises_and_closed_form(eps_r):
        st.integers(2, 8))
 def test_options_witness_attains_the_corrected_supremum(gamma, u, eps_r, n):
     eps_t = u * gamma
-    om, om_hat = beyond.options_witness(gamma, eps_t, eps_r, n)
+    w = witnesses.options_sharp(gamma, eps_t, eps_r, n)
+    om, om_hat = w.mdp, w.mdp_hat
     gap = tabular.option_value_gap(om, om_hat, np.zeros(n, dtype=np.int64))
     closed = beyond.sup_options(gamma, eps_t, eps_r, n)
-    np.testing.assert_allclose(gap, closed, rtol=1e-12, atol=1e-15)
+    # the gap equals the supremum at the errors the float models realise (module docstring)
+    np.testing.assert_allclose(gap, bounds.options_sharp(**w.params), rtol=1e-12, atol=1e-15)
+    np.testing.assert_allclose(gap, closed, rtol=1e-9, atol=1e-15)
     assert premises.option_transition_error(om, om_hat) <= eps_t + 1e-15
     assert closed <= bounds.options_tight(gamma, eps_t, eps_r, n) * (1 + 1e-12)
     if (n - 1) * eps_t <= gamma:
@@ -136,7 +140,7 @@ def test_one_state_options_gap_is_eps_r():
 @pytest.mark.parametrize("n_actions", [1, 2])
 def test_single_state_supremum_is_eps_r_over_one_minus_gamma(n_actions):
     r = _search(0.9, 0.5, 0.2, 1, n_actions, iters=40)
-    np.testing.assert_allclose(r.gap, beyond.sup_single_state(0.9, 0.2), rtol=1e-9)
+    np.testing.assert_allclose(r.gap, bounds.sharp(0.9, 0.5, 0.2, n_states=1), rtol=1e-9)
     assert r.gap < bounds.tight(0.9, 0.5, 0.2)
 
 
@@ -144,12 +148,13 @@ def test_single_state_supremum_is_eps_r_over_one_minus_gamma(n_actions):
 @settings(max_examples=60)
 @given(st.floats(0.0, 0.99, **_fin), st.floats(0.0, 2.0, **_fin), st.floats(0.0, 1.0, **_fin))
 def test_policy_loss_witness_attains_min_of_two_tight_and_v_max(gamma, eps_t, eps_r):
-    m, mh, c = beyond.policy_loss_witness(gamma, eps_t, eps_r)
+    w = witnesses.optimal_policy_loss_sharp(gamma, eps_t, eps_r)
+    m, mh = w.mdp, w.mdp_hat
     q_hat = tabular.evaluate_q(mh, [1, 0, 0])
     assert q_hat[0, 0] <= q_hat[0, 1] + 1e-12 * (1 + abs(q_hat[0, 1]))  # b optimal in M_hat
     loss = tabular.policy_iteration(m).v[0] - tabular.evaluate(m, [1, 0, 0])[0]
-    np.testing.assert_allclose(loss, beyond.sup_policy_loss(gamma, eps_t, eps_r), rtol=1e-9,
-                               atol=1e-12)
+    sharp = bounds.optimal_policy_loss_sharp(gamma, eps_t, eps_r)
+    np.testing.assert_allclose(loss, sharp, rtol=1e-9, atol=1e-12)
     assert premises.transition_error(m, mh) <= eps_t + 1e-15
     assert premises.reward_error(m, mh) <= eps_r + 1e-15
     assert min(m.R.min(), mh.R.min()) >= 0 and max(m.R.max(), mh.R.max()) <= 1.0

@@ -4,9 +4,11 @@ answer. (Started here; more cases join as they are fixed.)"""
 
 from __future__ import annotations
 
+import os
 import re
 import subprocess
 import sys
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -239,3 +241,396 @@ def test_model_arrays_of_every_dtype_and_shape(P, R, gamma, exc, needle):
     with pytest.raises(exc, match=re.escape(needle)) as info:
         tabular.MDP(P, R, gamma)
     assert len(str(info.value)) < 200  # a description, never the whole array
+
+
+# ------------------------------------------------------------------ malformed input files
+ROOT = hasattr(os, "geteuid") and os.geteuid() == 0
+needs_non_root = pytest.mark.skipif(ROOT, reason="root reads and writes through chmod 000")
+
+
+def _one_line(code, err, *needles):
+    """Exit 2, one line on stderr naming every needle, no traceback."""
+    assert code == 2, err
+    assert err.count("\n") == 1 and err.endswith("\n"), err
+    assert "Traceback" not in err
+    for needle in needles:
+        assert needle in err, (needle, err)
+
+
+_GOOD_P, _GOOD_R = np.full((2, 2, 2), 0.5), np.array([[0.0, 1.0], [0.5, 0.2]])
+
+
+class _Alarm:
+    """Unpickling this touches ``path``: proof that a file was (or was not) unpickled."""
+
+    def __init__(self, path):
+        self.path = str(path)
+
+    def __reduce__(self):
+        return (open, (self.path, "w"))
+
+
+def _write_model(path, kind, tmp_path):
+    """A malformed model file of kind ``kind`` at ``path``."""
+    good = {"P": _GOOD_P, "R": _GOOD_R, "gamma": 0.9}
+    if kind == "empty":
+        path.write_bytes(b"")
+    elif kind == "truncated":
+        np.savez(tmp_path / "full.npz", **good)
+        data = (tmp_path / "full.npz").read_bytes()
+        path.write_bytes(data[: len(data) // 2])
+    elif kind == "corrupt-member":  # a valid zip directory, a damaged compressed member
+        np.savez_compressed(tmp_path / "full.npz", P=np.random.default_rng(0).random((30, 4, 30)),
+                            R=np.zeros((30, 4)), gamma=0.9)  # fmt: skip
+        data = bytearray((tmp_path / "full.npz").read_bytes())
+        for i in range(200, 400):
+            data[i] ^= 0xFF
+        path.write_bytes(bytes(data))
+    elif kind == "text":
+        path.write_text("P = [[0.5, 0.5]]\n")
+    elif kind == "npy-not-npz":
+        with open(path, "wb") as f:
+            np.save(f, _GOOD_P)
+    elif kind == "wrong-keys":
+        np.savez(path, A=_GOOD_P, B=_GOOD_R)
+    elif kind == "missing-R":
+        np.savez(path, P=_GOOD_P, gamma=0.9)
+    elif kind == "missing-gamma":
+        np.savez(path, P=_GOOD_P, R=_GOOD_R)
+    elif kind == "P-not-square":
+        np.savez(path, **{**good, "P": np.full((2, 2, 3), 1 / 3)})
+    elif kind == "R-shape":
+        np.savez(path, **{**good, "R": np.zeros((3, 2))})
+    elif kind == "P-nan":
+        P = _GOOD_P.copy()
+        P[0, 1, 0] = np.nan
+        np.savez(path, **{**good, "P": P})
+    elif kind == "R-nan":
+        R = _GOOD_R.copy()
+        R[1, 0] = np.nan
+        np.savez(path, **{**good, "R": R})
+    elif kind == "gamma-nan":
+        np.savez(path, **{**good, "gamma": np.nan})
+    elif kind == "gamma-array":
+        np.savez(path, **{**good, "gamma": np.array([0.9, 0.8])})
+    elif kind == "P-strings":
+        np.savez(path, **{**good, "P": np.full((2, 2, 2), "0.5")})
+    elif kind == "P-bool":
+        np.savez(path, **{**good, "P": np.ones((2, 2, 2), bool)})
+    elif kind == "R-complex":
+        np.savez(path, **{**good, "R": _GOOD_R + 1j})
+    elif kind == "gamma-string":
+        np.savez(path, **{**good, "gamma": "0.9"})
+    elif kind == "P-object":
+        np.savez(path, **{**good, "P": np.array([[[_Alarm(tmp_path / "ALARM"), 0.5]] * 2] * 2,
+                                              dtype=object)})  # fmt: skip
+    elif kind == "kind-unknown":
+        np.savez(path, **good, kind="pomdp")
+    elif kind == "directory":
+        path.mkdir()
+    elif kind == "missing":
+        pass
+    else:  # pragma: no cover
+        raise AssertionError(kind)
+
+
+#: kind of malformed model file -> what the one-line message must say besides the file name
+MODEL_FILES = {
+    "empty": "not an .npz", "truncated": "not an .npz", "corrupt-member": "cannot read",
+    "text": "not an .npz", "npy-not-npz": "not an .npz", "wrong-keys": "lacks array(s)",
+    "missing-R": "'R'", "missing-gamma": "gamma", "P-not-square": "shape of P",
+    "R-shape": "R", "P-nan": "P[0, 1, 0] = nan", "R-nan": "R[1, 0] = nan",
+    "gamma-nan": "gamma = nan", "gamma-array": "scalar", "P-strings": "strings",
+    "P-bool": "booleans", "R-complex": "R", "gamma-string": "gamma", "P-object": "pickled",
+    "kind-unknown": "kind", "directory": "is a directory", "missing": "no such file",
+}  # fmt: skip
+
+
+@pytest.mark.parametrize("kind", MODEL_FILES)
+@pytest.mark.parametrize("command", ["worst-case", "compare"])
+def test_a_malformed_model_file_is_one_line_naming_it(command, kind, tmp_path, capsys):
+    bad = tmp_path / "bad.npz"
+    _write_model(bad, kind, tmp_path)
+    good = tmp_path / "good.npz"
+    np.savez(good, P=_GOOD_P, R=_GOOD_R, gamma=0.9)
+    argv = ([command, str(bad), "--eps-t", "0.1", "--eps-r", "0"] if command == "worst-case"
+            else [command, str(good), str(bad)])  # fmt: skip
+    code, err = _cli(argv, capsys)
+    label = "M" if command == "worst-case" else "M_HAT"
+    _one_line(code, err, label, str(bad), MODEL_FILES[kind])
+    assert not (tmp_path / "ALARM").exists()  # an object array is never unpickled
+
+
+def test_worst_case_needs_a_discounted_model(tmp_path, capsys):
+    f = tmp_path / "h.npz"
+    np.savez(f, P=_GOOD_P, R=_GOOD_R, horizon=3)
+    _one_line(*_cli(["worst-case", str(f), "--eps-t", "0.1", "--eps-r", "0"], capsys), "M",
+              "discounted")  # fmt: skip
+
+
+def _write_array(path, kind, tmp_path):
+    if kind == "empty":
+        path.write_bytes(b"")
+    elif kind == "truncated":
+        np.save(tmp_path / "full.npy", np.zeros((2, 2)))
+        path.write_bytes((tmp_path / "full.npy").read_bytes()[:-10])
+    elif kind == "text":
+        path.write_text("0.1 0.2\n")
+    elif kind == "npz":
+        with open(path, "wb") as f:
+            np.savez(f, a=np.zeros((2, 2)))
+    elif kind == "object":
+        np.save(path, np.array([[_Alarm(tmp_path / "ALARM"), 0.1]] * 2, dtype=object),
+                allow_pickle=True)  # fmt: skip
+    elif kind == "directory":
+        path.mkdir()
+    elif kind == "nan":
+        np.save(path, np.array([[0.1, np.nan], [0.0, 0.0]]))
+    elif kind == "shape":
+        np.save(path, np.zeros(3))
+    elif kind == "strings":
+        np.save(path, np.full((2, 2), "0.1"))
+    else:  # pragma: no cover
+        raise AssertionError(kind)
+
+
+#: kind of malformed .npy -> what the message must say
+ARRAY_FILES = {"empty": "not an .npy", "truncated": "cannot read", "text": "not an .npy",
+               "npz": ".npz archive", "object": "pickled", "directory": "is a directory"}
+#: kinds that load and are refused by the value check, which names the argument
+ARRAY_VALUES = {"nan": "= nan", "shape": "shape", "strings": ""}  # "strings" or "dtype <U3"
+
+
+@pytest.mark.parametrize("kind", [*ARRAY_FILES, *ARRAY_VALUES])
+@pytest.mark.parametrize("flag", ["--eps-t", "--eps-r", "--policy"])
+def test_worst_case_array_files_are_refused_in_one_line(flag, kind, tmp_path, capsys):
+    model = tmp_path / "m.npz"
+    np.savez(model, P=_GOOD_P, R=_GOOD_R, gamma=0.9)
+    bad = tmp_path / "bad.npy"
+    _write_array(bad, kind, tmp_path)
+    args = {"--eps-t": "0.1", "--eps-r": "0.0"}
+    args[flag] = str(bad)
+    argv = ["worst-case", str(model), *(x for kv in args.items() for x in kv)]
+    code, err = _cli(argv, capsys)
+    if kind in ARRAY_FILES:
+        _one_line(code, err, flag, str(bad), ARRAY_FILES[kind])
+    else:
+        name = flag[2:].replace("-", "_")
+        _one_line(code, err, name, ARRAY_VALUES[kind])
+    assert not (tmp_path / "ALARM").exists()
+
+
+@pytest.mark.parametrize("flag", ["--eps-t", "--policy"])
+def test_worst_case_missing_array_file_names_the_option(flag, tmp_path, capsys):
+    model = tmp_path / "m.npz"
+    np.savez(model, P=_GOOD_P, R=_GOOD_R, gamma=0.9)
+    argv = ["worst-case", str(model), "--eps-t", "0.1", "--eps-r", "0"]
+    argv += [flag, str(tmp_path / "nope.npy")]
+    _one_line(*_cli(argv, capsys), flag, "nope.npy")
+
+
+def _unreadable(tmp_path):
+    f = tmp_path / "locked.npz"
+    np.savez(f, P=_GOOD_P, R=_GOOD_R, gamma=0.9)
+    return f
+
+
+@needs_non_root
+@pytest.mark.parametrize("command", ["worst-case", "compare"])
+def test_an_unreadable_model_file_is_one_line(command, tmp_path, capsys):
+    f = _unreadable(tmp_path)
+    f.chmod(0)
+    try:
+        argv = ([command, str(f), "--eps-t", "0.1", "--eps-r", "0"] if command == "worst-case"
+                else [command, str(f), str(f)])  # fmt: skip
+        _one_line(*_cli(argv, capsys), str(f), "not readable")
+    finally:
+        f.chmod(0o644)
+
+
+@pytest.mark.parametrize("command", ["worst-case", "compare"])
+def test_an_unreadable_model_file_is_one_line_simulated(command, tmp_path, capsys, monkeypatch):
+    """The same as above where chmod cannot lock root out: the permission check is the hook."""
+    import simlemma_app.cli as cli
+
+    f = _unreadable(tmp_path)
+    monkeypatch.setattr(cli, "_readable", lambda p: Path(p) != f)
+    argv = ([command, str(f), "--eps-t", "0.1", "--eps-r", "0"] if command == "worst-case"
+            else [command, str(f), str(f)])  # fmt: skip
+    _one_line(*_cli(argv, capsys), str(f), "not readable")
+
+
+def test_an_unreadable_radius_file_is_one_line_simulated(tmp_path, capsys, monkeypatch):
+    import simlemma_app.cli as cli
+
+    model = _unreadable(tmp_path)
+    radius = tmp_path / "e.npy"
+    np.save(radius, np.zeros((2, 2)))
+    monkeypatch.setattr(cli, "_readable", lambda p: Path(p) != radius)
+    argv = ["worst-case", str(model), "--eps-t", str(radius), "--eps-r", "0"]
+    _one_line(*_cli(argv, capsys), "--eps-t", str(radius), "not readable")
+
+
+def test_compare_policy_empty_file_is_one_line(tmp_path, capsys):
+    model = _unreadable(tmp_path)
+    empty = tmp_path / "pi.npy"
+    empty.write_bytes(b"")
+    code, err = _cli(["compare", str(model), str(model), "--policy", str(empty)], capsys)
+    _one_line(code, err, "--policy", str(empty))
+
+
+# ------------------------------------------------------------------ output paths, up front
+def _slow(*_args, **_kwargs):  # pragma: no cover - reaching it is the failure
+    raise AssertionError("the long computation started before the output path was checked")
+
+
+def _no_computation(monkeypatch):
+    """Make every long computation fail: a path error must come before it."""
+    import importlib.util
+
+    import simlemma_app.commands.bench as bench
+    import simlemma_app.figures as figures
+    import simlemma_app.paper as paper
+    import tabular.explore
+
+    monkeypatch.setattr(tabular.explore, "sweep", _slow)
+    monkeypatch.setattr(figures, "write_figures", _slow)
+    monkeypatch.setattr(paper, "build_paper", _slow)
+    monkeypatch.setattr(bench, "run", _slow)
+    if importlib.util.find_spec("torch") is not None:
+        import deep.run
+        import deep.validate.runner
+
+        monkeypatch.setattr(deep.run, "run", _slow)
+        monkeypatch.setattr(deep.validate.runner, "validate", _slow)
+
+
+#: every option that writes: (argv before the option, option, "dir" or "file")
+WRITERS = [
+    (["explore", "--steps", "5", "--seeds", "1", "--agents", "qlearning", "--no-progress"],
+     "--out", "dir"),
+    (["explore", "--steps", "5", "--seeds", "1", "--agents", "qlearning", "--no-progress",
+      "--out", "OK"], "--timings", "file"),
+    (["figures", "--only", "figure-4-2"], "--out", "dir"),
+    (["paper", "--no-figures", "--out", "OK"], "--out", "dir"),
+    (["paper", "--out", "OK"], "--figures", "dir"),
+    (["deep", "run", "--env", "riverswim", "--steps", "10", "--no-progress"], "--out", "dir"),
+    (["validate", "fitted-q", "--no-progress"], "--out", "dir"),
+    (["bench", "--quick", "--only", "dense"], "--json", "file"),
+    (["bench", "--quick", "--only", "dense"], "--markdown", "file"),
+]  # fmt: skip
+_WRITER_IDS = [f"{a[0]}{'-' + a[1] if a[0] == 'deep' else ''}{o}" for a, o, _ in WRITERS]
+
+
+def _bad_path(tmp_path, problem, kind):
+    """A path that ``problem`` makes unusable for an output of ``kind``."""
+    f = tmp_path / "a-file"
+    f.write_text("x")
+    if problem == "existing-file":
+        return f
+    if problem == "under-a-file":
+        return f / "sub" / ("out.json" if kind == "file" else "out")
+    if problem == "a-directory":
+        return tmp_path
+    locked = tmp_path / "locked"
+    locked.mkdir()
+    return locked / ("out.json" if kind == "file" else "out")
+
+
+def _paths_argv(base, option, tmp_path, path):
+    argv = [str(tmp_path / "ok") if a == "OK" else a for a in base]
+    return [*argv, option, str(path)]
+
+
+@pytest.mark.parametrize("base, option, kind", WRITERS, ids=_WRITER_IDS)
+@pytest.mark.parametrize("problem", ["existing-file", "under-a-file", "unwritable"])
+def test_every_output_option_checks_its_path_before_computing(
+    base, option, kind, problem, tmp_path, capsys, monkeypatch
+):
+    if base[0] in ("deep", "validate"):
+        pytest.importorskip("torch")  # the deep layer
+    if problem == "existing-file" and kind == "file":
+        problem = "a-directory"  # an existing file is a fine target for a file option
+    path = _bad_path(tmp_path, problem, kind)
+    _no_computation(monkeypatch)
+    if problem == "unwritable":
+        import simlemma_app.cli as cli
+
+        monkeypatch.setattr(cli, "_writable", lambda d: Path(d).name != "locked")
+    code, err = _cli(_paths_argv(base, option, tmp_path, path), capsys)
+    _one_line(code, err, option, repr(str(path)))
+
+
+@needs_non_root
+@pytest.mark.parametrize("base, option, kind", WRITERS, ids=_WRITER_IDS)
+def test_every_output_option_refuses_a_real_unwritable_directory(base, option, kind, tmp_path,
+                                                                 capsys, monkeypatch):  # fmt: skip
+    if base[0] in ("deep", "validate"):
+        pytest.importorskip("torch")
+    path = _bad_path(tmp_path, "unwritable", kind)
+    path.parent.chmod(0o500)
+    _no_computation(monkeypatch)
+    try:
+        code, err = _cli(_paths_argv(base, option, tmp_path, path), capsys)
+    finally:
+        path.parent.chmod(0o700)
+    _one_line(code, err, option, "not writable")
+
+
+@pytest.mark.parametrize("helper, problem, needle", [
+    ("output_dir", "existing-file", "exists and is not a directory"),
+    ("output_dir", "under-a-file", "is a file, not a directory"),
+    ("output_file", "a-directory", "is a directory"),
+    ("output_file", "under-a-file", "is a file, not a directory"),
+])  # fmt: skip
+def test_path_helpers_name_the_option_and_the_path(helper, problem, needle, tmp_path):
+    import simlemma_app.cli as cli
+
+    kind = "file" if helper == "output_file" else "dir"
+    path = _bad_path(tmp_path, problem, kind)
+    with pytest.raises(cli.UsageError, match=re.escape(needle)) as info:
+        getattr(cli, helper)(path, "--opt")
+    assert "--opt" in str(info.value) and str(path) in str(info.value)
+
+
+def test_path_helpers_accept_new_and_existing_paths(tmp_path):
+    import simlemma_app.cli as cli
+
+    assert cli.output_dir(tmp_path, "--out") == tmp_path
+    assert cli.output_dir(tmp_path / "new" / "deeper", "--out") == tmp_path / "new" / "deeper"
+    assert not (tmp_path / "new").exists()  # checking creates nothing
+    (tmp_path / "old.json").write_text("{}")
+    assert cli.output_file(tmp_path / "old.json", "--json") == tmp_path / "old.json"
+    assert cli.output_file(tmp_path / "a" / "b.json", "--json") == tmp_path / "a" / "b.json"
+
+
+#: check's file options; path errors come after the ledger run and do not name the option
+#: (check.py is not this file's; see the reason)
+CHECK_WRITERS = [
+    (["check", "--only", "thm-1", "--no-store", "--no-report"], "--json", "file"),
+    (["check", "--only", "thm-1", "--no-store"], "--report", "file"),
+    (["check", "--only", "thm-1", "--no-report"], "--store", "dir"),
+]
+
+
+def _check_cases():
+    for base, option, kind in CHECK_WRITERS:
+        for problem in ("existing-file", "under-a-file", "unwritable"):
+            yield pytest.param(base, option, kind, problem, id=f"{problem}-{option}")
+
+
+@pytest.mark.parametrize("base, option, kind, problem", list(_check_cases()))
+def test_check_output_options_check_their_paths_first(base, option, kind, problem, tmp_path,
+                                                      capsys, monkeypatch):  # fmt: skip
+    import proofs_check.runner
+
+    if problem == "existing-file" and kind == "file":
+        problem = "a-directory"
+    path = _bad_path(tmp_path, problem, kind)
+    monkeypatch.setattr(proofs_check.runner, "run_ledger", _slow)
+    if problem == "unwritable":
+        import simlemma_app.cli as cli
+
+        monkeypatch.setattr(cli, "_writable", lambda d: Path(d).name != "locked")
+    code, err = _cli([*base, option, str(path)], capsys)
+    _one_line(code, err, option, repr(str(path)))

@@ -620,6 +620,12 @@ _SCALAR_CALLS = {
     "l1_drift": (0.1, 5),
     "l1_drift_from_overlap": (0.1, 5),
     "overlap_drift": (0.1, 5),
+    "sharp": (0.9, 0.1, 0.1),
+    "sharp_vmax": (0.9, 0.1, 0.1, 3.0),
+    "sharp_finite": (10, 0.1, 0.1),
+    "options_sharp": (0.9, 0.01, 0.1, 4),
+    "optimal_policy_loss_sharp": (0.9, 0.1, 0.1),
+    "l1_drift_sharp": (0.1, 5),
 }
 
 
@@ -793,7 +799,9 @@ def test_registry_lists_every_bound_once_under_its_function_name():
         assert b.BOUNDS[info.name] is info.func
         assert info.func.__name__ == info.name
         assert info.reference and info.description and "\n" not in info.description
-        assert info.kind in {"classic", "tight"}
+        assert info.kind in {"classic", "tight", "sharp"}
+        assert b.BOUND_INFO[[i.name for i in b.BOUND_INFO].index(info.sharp)].kind in {
+            "sharp", "tight"}
         assert info.family in {
             "discounted",
             "v_max",

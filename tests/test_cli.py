@@ -51,6 +51,14 @@ def test_witness_tight_json_gap_is_theorem_1_independently(capsys):
         ["tight-vmax", "--gamma", "0.9", "--eps-t", "0.3", "--eps-r", "0.1", "--v-max", "2"],
         ["tight-finite", "--horizon", "10", "--eps-t", "0.3", "--eps-r", "0.1"],
         ["options-tight", "--gamma", "0.9", "--eps-t", "0.05", "--eps-r", "0.1", "--n-states", "4"],
+        ["sharp", "--gamma", "0.9", "--eps-t", "0.3", "--eps-r", "0.1", "--n-states", "1"],
+        ["sharp-vmax", "--gamma", "0.9", "--eps-t", "0.3", "--eps-r", "0.5", "--v-max", "2"],
+        ["sharp-finite", "--horizon", "10", "--eps-t", "0.3", "--eps-r", "0.1"],
+        ["options-sharp", "--gamma", "0.5", "--eps-t", "0.4", "--eps-r", "0", "--n-states", "3"],
+        ["optimal-policy-loss-sharp", "--gamma", "0.9", "--eps-t", "1", "--eps-r", "0.5"],
+        ["optimal-policy-loss-sharp", "--gamma", "0.9", "--eps-t", "0.1", "--eps-r", "0.05",
+         "--v-max", "3"],
+        ["l1-drift-sharp", "--eps-t", "0.3", "--t", "6"],
     ],
 )
 def test_every_witness_kind_attains_its_bound_via_cli(capsys, argv):
@@ -59,6 +67,49 @@ def test_every_witness_kind_attains_its_bound_via_cli(capsys, argv):
     d = json.loads(out)
     assert d["relative_error"] <= 1e-12
     assert d["bound"] == pytest.approx(bounds.BOUNDS[d["witness"]](**d["params"]), rel=1e-15)
+
+
+def test_sharp_witnesses_print_as_text(capsys):
+    for argv in (
+        ["sharp-vmax", "--gamma", "0.9", "--eps-t", "0.3", "--eps-r", "0.5", "--v-max", "2"],
+        ["optimal-policy-loss-sharp", "--gamma", "0.9", "--eps-t", "1", "--eps-r", "0.5"],
+        ["l1-drift-sharp", "--eps-t", "0.3", "--t", "6"],
+    ):
+        code, out, _ = run(capsys, "witness", *argv)
+        assert code == 0 and "bound" in out and "(as given)" in out
+
+
+def test_bounds_show_the_sharp_column(capsys):
+    code, out, _ = run(capsys, "bounds", "--gamma", "0.9", "--eps-t", "1", "--eps-r", "0.5",
+                       "--v-max", "2", "--n-states", "3", "--json")
+    assert code == 0
+    rows = {r["bound"]: r for r in json.loads(out) if r["value"] is not None}
+    loss = rows["optimal_policy_loss"]
+    assert loss["value"] == pytest.approx(2 * bounds.tight(0.9, 1, 0.5))
+    assert loss["sharp"] == pytest.approx(10.0) and loss["over_sharp"] > 1.8
+    assert rows["tight_vmax"]["sharp"] == 2.0  # eps_r > (1 - gamma) v_max: capped at v_max
+    assert rows["tight"]["over_sharp"] == pytest.approx(1.0)
+    for r in rows.values():
+        assert r["sharp"] <= r["value"] * (1 + 1e-15)
+        assert r["sharp"] == bounds.BOUNDS[r["sharp_bound"]](**r["params"])
+    code, out, _ = run(capsys, "bounds", "--gamma", "0.9", "--eps-t", "1", "--eps-r", "0.5")
+    assert "sharp" in out.splitlines()[0] and "value/sharp" in out
+
+
+def test_compare_reports_slack_against_the_sharp_bound(capsys, tmp_path):
+    w = witnesses.tight(0.9, 0.2, 0.1)
+    a, b = tmp_path / "m.npz", tmp_path / "m_hat.npz"
+    np.savez(a, P=w.mdp.P, R=w.mdp.R, gamma=0.9)
+    np.savez(b, P=w.mdp_hat.P, R=w.mdp_hat.R, gamma=0.9)
+    code, out, _ = run(capsys, "compare", str(a), str(b), "--json")
+    checks = {(c["name"], c["premises"]): c for c in json.loads(out)["checks"]}
+    classic = checks[("classic", "uniform")]
+    assert classic["sharp"] == pytest.approx(bounds.tight(0.9, 0.2, 0.1), rel=1e-12)
+    assert abs(classic["sharp_slack"]) <= 1e-12  # the witness is the worst pair
+    assert classic["slack"] > 4
+    code, out, _ = run(capsys, "compare", str(a), str(b))
+    head = next(line for line in out.splitlines() if line.startswith("bound"))
+    assert "sharp slack" in head
 
 
 def test_witness_text_output(capsys):

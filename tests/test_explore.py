@@ -2,6 +2,7 @@
 
 import itertools
 import json
+import re
 
 import numpy as np
 import pytest
@@ -157,7 +158,7 @@ def test_explore_command_writes_results(tmp_path, capsys):
     )
     assert rc == 0
     printed = capsys.readouterr().out
-    assert "| rmax | 2 |" in printed and "oracle" in printed
+    assert re.search(r"\| rmax +\| +2 \|", printed) and "oracle" in printed
     for name in (
         "summary.csv",
         "summary.json",

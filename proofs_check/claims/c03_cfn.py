@@ -52,6 +52,27 @@ claim(
 )
 
 claim(
+    "sec-A.1.3-argument",
+    "Appendix A.1.3 (the printed argument, last paragraph)",
+    "Step audit of the printed proof that the coin flip minimises Var[z_n^2]: Var[z_n^2] "
+    "depends on the label law only through E[X^4], increasingly (Eq. A.1); the coin has "
+    "E[C^4] = 1, so Var[z_n^2] = 2/n^2 - 2/n^3 and Var[z_1^2] = 0. The step to E[X^4] >= 1 for "
+    "every admissible X is valid only through Eq. A.1 at n = 1 for a general X: Var[z_1^2] = "
+    "Var[X^2] = E[X^4] - 1, which is non-negative (not 'positive': the coin's is 0); with it the "
+    "conclusion (the coin attains the least variance, for every n) follows.",
+    Status.TEXT_ERROR,
+    erratum="Appendix A.1.3, last paragraph: 'Therefore Var[z_1^2] = 0 ... Since variance must "
+    "always be positive, this means that E[x^4] >= 1 for all X' (i) calls variance 'always "
+    "positive', which the coin itself refutes (its Var[z_1^2] is exactly 0): variance is "
+    "non-negative; and (ii) infers a statement about every X from the coin's value alone. "
+    "Corrected: for any zero-mean unit-variance X, Eq. A.1 at n = 1 gives Var[z_1^2] = "
+    "Var[X^2] = E[X^4] - 1 >= 0, so E[X^4] >= 1 = E[C^4], with equality only when X^2 = 1 "
+    "almost surely (the fair coin); since Var[z_n^2] increases in E[X^4] (slope 1/n^3), the "
+    "coin gives the least variance for every n.",
+)
+
+
+claim(
     "sec-A.1.4",
     "Appendix A.1.4; Sec. 3.1.2",
     "Averaging d independent copies of z_n^2 (d coins per visit) keeps the mean 1/n and divides "
@@ -264,6 +285,74 @@ def coin_flip_minimises_variance_search(profile: Profile) -> Evidence:
         f"Var[z_n^2] for n in {NS[:3]} (at n = 10 the gaps are below the Monte Carlo noise)",
         instances=profile.instances * 10,
         details={"min_m4": worst, "coin_smallest_sample_variance": ordering},
+    )
+
+
+@check("sec-A.1.3-argument")
+def printed_argument_steps(profile: Profile) -> Evidence:
+    """Each line of A.1.3 in sympy: the knob, the coin's moment and variance, the n = 1 step
+    (printed with 'positive', valid as 'non-negative' via Eq. A.1 for a general X), the end."""
+    n, m4 = sp.symbols("n m4", positive=True)
+    var = m4 / n**3 + 2 / n**2 - 3 / n**3  # Eq. A.1
+    knob = sp.diff(var, m4)  # (1) the only law-dependent term, increasing
+    coin_m4 = sp.Rational(1, 2) * 1**4 + sp.Rational(1, 2) * (-1) ** 4  # (2) E[C^4]
+    coin_var = sp.simplify(var.subs(m4, coin_m4) - (2 / n**2 - 2 / n**3))  # (3)
+    coin_var_1 = (2 / n**2 - 2 / n**3).subs(n, 1)  # (4) Var[z_1^2] = 0 for the coin
+    # (4') the coin's z_1^2 = x^2 takes the value 1 on both atoms: exactly zero variance
+    atoms = [sp.Integer(-1), sp.Integer(1)]
+    z1 = [a**2 for a in atoms]
+    coin_var_exact = sum(sp.Rational(1, 2) * (z - sum(sp.Rational(1, 2) * y for y in z1)) ** 2
+                         for z in z1)
+    positive_refuted = not (coin_var_exact > 0)  # (5, printed) 'variance is always positive'
+    # (5, corrected) for a general X: Eq. A.1 at n = 1 is E[X^4] - 1 = E[(X^2 - 1)^2]
+    at_one = sp.simplify(var.subs(n, 1) - (m4 - 1))
+    x = sp.Symbol("x")
+    moment = {0: 1, 1: 0, 2: 1, 4: m4}  # E[X^k] of a zero-mean unit-variance law
+    e_sq = sum(sp.Integer(c) * moment[k] for (k,), c in sp.Poly((x**2 - 1) ** 2, x).terms())
+    var_x2 = sp.simplify(e_sq - (m4 - 1))  # Var[X^2] = E[(X^2 - 1)^2], expanded
+    # (6) with m4 >= 1 and slope 1/n^3 > 0, min over laws is at m4 = 1, the coin, for all n
+    least = sp.simplify(var - var.subs(m4, 1) - (m4 - 1) / n**3)
+    passed = (knob == 1 / n**3 and coin_m4 == 1 and coin_var == 0 and coin_var_1 == 0
+              and coin_var_exact == 0 and positive_refuted and at_one == 0 and var_x2 == 0
+              and least == 0)
+    return Evidence(
+        kind="proof-step",
+        passed=passed,
+        summary=f"dVar/dE[X^4] = {knob}; E[C^4] = {coin_m4}; coin Var[z_n^2] - (2/n^2 - 2/n^3) "
+        f"= {coin_var}; coin Var[z_1^2] = {coin_var_exact} (so 'always positive' is false); "
+        f"Eq. A.1 at n = 1 minus (E[X^4] - 1) = {at_one} and E[(X^2-1)^2] - (E[X^4] - 1) = "
+        f"{var_x2}: the valid step is Var[z_1^2] = E[X^4] - 1 >= 0; Var - Var_coin - (E[X^4] - 1)"
+        f"/n^3 = {least}",
+        residual=str([coin_var, at_one, var_x2, least]),
+        counterexample={"law": "fair coin on {-1, 1}", "Var[z_1^2]": str(coin_var_exact),
+                        "printed": "variance must always be positive"},
+    )
+
+
+@check("sec-A.1.3-argument")
+def n_one_identity_on_random_laws(profile: Profile) -> Evidence:
+    """Random discrete zero-mean unit-variance laws: the exact Var[X^2] (from the atoms) equals
+    E[X^4] - 1 and Eq. A.1 at n = 1, and is >= 0; zero only for the coin."""
+    rng = np.random.default_rng(profile.rng_seed("sec-A.1.3-argument", "laws"))
+    N = profile.instances * 5
+    err, least = 0.0, np.inf
+    for _ in range(N):
+        k = int(rng.integers(2, 7))
+        w = rng.dirichlet(np.ones(k))
+        a = rng.standard_normal(k)
+        a = (a - w @ a) / np.sqrt(w @ (a - w @ a) ** 2)
+        m4 = float(w @ a**4)
+        var_x2 = float(w @ (a**2 - w @ a**2) ** 2)
+        err = max(err, abs(var_x2 - (m4 - 1)), abs(var_x2 - float(cfn.var_z2(1, m4))))
+        least = min(least, var_x2)
+    coin = np.array([-1.0, 1.0])
+    coin_var = float(np.mean((coin**2 - np.mean(coin**2)) ** 2))
+    return Evidence(
+        kind="property",
+        passed=err <= 1e-9 and least >= 0 and coin_var == 0.0,
+        summary=f"{N} random discrete laws: exact Var[X^2] = E[X^4] - 1 = Eq. A.1 at n = 1 "
+        f"(max error {err:.1e}), least value {least:.4f} >= 0; the coin's is {coin_var}",
+        instances=N,
     )
 
 

@@ -1,5 +1,6 @@
-"""Sec. 4.2 and 4.2.1: the V_MAX simulation lemma (Eq. 4.12, Theorem 2 / Eq. 4.13), its proof,
-its tightness witness (Sec. 4.2.1), the remark after Theorem 2 and its monotonicity in eps_T.
+"""Sec. 4.2 and 4.2.1: V_MAX of a goal-reaching task (the section's first paragraph), the V_MAX
+simulation lemma (Eq. 4.12, Theorem 2 / Eq. 4.13), its proof, its tightness witness
+(Sec. 4.2.1), the remark after Theorem 2 and its monotonicity in eps_T.
 
 Sec. 4.2.1 shares this module with Sec. 4.2 because the ledger lists its claim between those
 of Sec. 4.2 (``sec-4.2.1`` comes before ``sec-4.2-remark`` and ``thm-2-monotone``).
@@ -12,9 +13,11 @@ import itertools
 import numpy as np
 import sympy as sp
 
+import tabular
 from simlemma import bounds, witnesses
 
 from ..ledger import Evidence, Profile, Status, check, claim
+from . import _value_shaping as vs
 from ._chain_pairs import (
     FAMILIES,
     TIGHT_SYM,
@@ -56,6 +59,126 @@ def vmax_pairs(profile: Profile, claim_id: str, n: int | None = None) -> list[di
     rng = np.random.default_rng(profile.rng_seed(claim_id, "vmax"))
     n = profile.instances if n is None else n
     return [draw_vmax_pair(rng, FAMILIES[i % 3]) for i in range(n)]
+
+
+claim(
+    "sec-4.2-goal",
+    "Sec. 4.2, first paragraph ('V_MAX = R_MAX = 1' for a goal-reaching task)",
+    "In a goal-reaching MDP whose only positive reward is 1, collected once (on entering a goal "
+    "that ends the episode, i.e. is absorbing with reward 0 afterwards, or paid by the goal "
+    "once before an absorbing zero-reward state), every discounted return is at most 1, so "
+    "Q^pi(s, a) <= 1 = R_MAX for every policy and V_MAX = 1 is a valid value bound for Theorem "
+    "2; max Q* = 1 exactly when some state-action enters the goal with probability 1 (else it "
+    "is below 1). Step costs (negative rewards) keep this. A goal that keeps paying 1 while the "
+    "agent stays has V = 1/(1-gamma), and Theorem 2 with V_MAX = 1 fails there.",
+    Status.TEXT_ERROR,
+    erratum="Sec. 4.2, first paragraph: 'in a goal-reaching task where the agent receives a "
+    "reward of 1 for achieving the goal, V_MAX = R_MAX = 1' omits the condition it needs in "
+    "chapter 4's infinite-horizon discounted setting: the reward is collected once (the episode "
+    "ends, or the goal is absorbing with reward 0 afterwards) and no other reward is positive. "
+    "Then Q^pi <= 1 for every policy, with equality for Q* exactly when some state-action "
+    "reaches the goal surely in one step (otherwise 1 is an upper bound, not the maximum). A "
+    "goal that keeps paying 1 has V(goal) = 1/(1-gamma) (10 at gamma = 0.9), and Eq. 4.13 with "
+    "V_MAX = 1 is then violated (gap 9 vs bound 0.9 on a two-state pair).",
+)
+
+
+#: Certified solve tolerance for the goal-reaching MDPs (``||v - V*||_inf``).
+_GOAL_TOL = 1e-11
+
+
+@check("sec-4.2-goal")
+def goal_reward_once_caps_values(profile: Profile) -> Evidence:
+    """Random goal graphs (absorbing goal, sparse stochastic edges), reward 1 once: max Q* <= 1,
+    = 1 iff a state-action enters the goal surely; pairs of such MDPs respect Eq. 4.13 with
+    V_MAX = 1."""
+    rng = np.random.default_rng(profile.rng_seed("sec-4.2-goal", "once"))
+    n = max(40, min(600, profile.instances // 2))
+    top, attained, below, strict_max, at_goal_err = 0.0, 0, 0, 0.0, 0.0
+    n_sure = n_unsure = 0  # cost-free instances with and without a sure edge into the goal
+    pair_ratio, pairs = 0.0, 0
+    for i in range(n):
+        sure = i % 2 == 0
+        P, gm = vs.random_goal_graph(rng, sure_edge=sure)
+        cost = float(rng.choice([0.0, 0.0, 0.05]))
+        q = tabular.solve(vs.goal_mdp(P, gm, "once", cost), tol=_GOAL_TOL).q
+        top = max(top, float(q.max()))
+        if cost == 0.0:
+            n_sure += sure
+            n_unsure += not sure
+            if sure:
+                attained += int(abs(q.max() - 1.0) <= 1e-9)
+            else:
+                below += int(q.max() < 1.0 - 1e-9)
+                strict_max = max(strict_max, float(q.max()))
+        qg = tabular.solve(vs.goal_mdp(P, gm, "at-goal", cost), tol=_GOAL_TOL).q
+        top = max(top, float(qg.max()))
+        at_goal_err = max(at_goal_err, float(np.abs(qg[0] - 1.0).max()))
+        # Theorem 2 with V_MAX = 1 on a pair of reward-once MDPs and a random policy
+        S, A = P.shape[:2]
+        lam = float(rng.choice([0.05, rng.uniform(0, 1)]))
+        Q = rng.dirichlet(np.full(S, 0.3), size=(S, A))
+        M = vs.goal_mdp(P, gm, "once")
+        Mh = vs.goal_mdp((1 - lam) * P + lam * Q, gm, "once")
+        pi = rng.integers(0, A, S)
+        rows = np.arange(S)
+        e_t = float(min(2.0, np.abs(M.P[rows, pi] - Mh.P[rows, pi]).sum(1).max()))
+        e_r = float(np.abs(M.R[rows, pi] - Mh.R[rows, pi]).max())
+        gap = float(np.abs(tabular.evaluate(M, pi) - tabular.evaluate(Mh, pi)).max())
+        bound = float(bounds.tight_vmax(gm, e_t, e_r, 1.0))
+        if bound > 0:
+            pair_ratio = max(pair_ratio, gap / bound)
+            pairs += 1
+    return Evidence(
+        kind="property",
+        passed=top <= 1.0 + 1e-9 and at_goal_err <= 1e-9 and attained == n_sure > 0
+        and below == n_unsure > 0 and pair_ratio <= 1.0 + 1e-9 and pairs > 0,
+        summary=f"{n} random goal-reaching MDPs, reward 1 once (on arrival, or paid by the goal "
+        f"once), with and without step costs: max Q* = {top:.6f} <= 1; among the cost-free ones "
+        f"max Q* = 1 on {attained}/{n_sure} with a sure edge into the goal and < 1 on "
+        f"{below}/{n_unsure} without (largest {strict_max:.6f}); {pairs} reward-once pairs: "
+        f"gap / Eq. 4.13 at V_MAX = 1 <= {pair_ratio:.4f}",
+        instances=2 * n + pairs,
+        worst_ratio=top,
+    )
+
+
+@check("sec-4.2-goal")
+def goal_that_keeps_paying_breaks_v_max_one(profile: Profile) -> Evidence:
+    """The condition is needed: a goal that pays 1 on every step is worth 1/(1-gamma); a
+    two-state pair then has a gap far above Eq. 4.13 evaluated with V_MAX = 1."""
+    rng = np.random.default_rng(profile.rng_seed("sec-4.2-goal", "forever"))
+    n = max(20, min(400, profile.instances // 4))
+    err, top = 0.0, 0.0
+    for _ in range(n):
+        P, gm = vs.random_goal_graph(rng, sure_edge=bool(rng.random() < 0.5))
+        v = tabular.solve(vs.goal_mdp(P, gm, "forever"), tol=_GOAL_TOL).v
+        err = max(err, abs(float(v[0]) - 1 / (1 - gm)) * (1 - gm))
+        top = max(top, float(v.max()))
+    gm = 0.9
+    P, Ph = np.zeros((2, 1, 2)), np.zeros((2, 1, 2))
+    P[1, 0, 0] = 1.0  # s1 enters the goal
+    Ph[1, 0, 1] = 1.0  # in the estimate s1 loops on itself
+    M, Mh = vs.goal_mdp(P, gm, "forever"), vs.goal_mdp(Ph, gm, "forever")
+    gap = float(np.abs(tabular.evaluate(M, [0, 0]) - tabular.evaluate(Mh, [0, 0])).max())
+    e_t = float(np.abs(M.P[:, 0] - Mh.P[:, 0]).sum(1).max())
+    e_r = float(np.abs(M.R - Mh.R).max())
+    b1 = float(bounds.tight_vmax(gm, e_t, e_r, 1.0))
+    v_goal = float(tabular.evaluate(M, [0, 0])[0])
+    g_, t = sp.symbols("gamma t", positive=True)
+    series = sp.simplify(sp.summation(g_**t, (t, 0, sp.oo)).args[0][0] - 1 / (1 - g_))
+    return Evidence(
+        kind="witness",
+        passed=err <= 1e-9 and top > 1.0 and gap > b1 and series == 0,
+        summary=f"goal paying 1 per step: V*(goal) = 1/(1-gamma) on {n} random goal graphs "
+        f"(max scaled error {err:.1e}), max V* = {top:.2f} > 1; sum_t gamma^t - 1/(1-gamma) = "
+        f"{series}; pair at gamma = {gm}: V(goal) = {v_goal:.2f}, gap {gap:.2f} > Eq. 4.13 with "
+        f"V_MAX = 1 = {b1:.2f} (eps_T = {e_t:g}, eps_R = {e_r:g})",
+        instances=n + 1,
+        counterexample={"gamma": gm, "V_goal": v_goal, "gap": gap, "eps_t": e_t, "eps_r": e_r,
+                        "eq_4_13_at_v_max_1": b1},
+        residual=str(series),
+    )
 
 
 claim(

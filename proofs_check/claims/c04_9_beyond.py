@@ -15,8 +15,10 @@ Theorem 1 and Eq. 4.4, ``adv-thm-1`` and ``adv-classic``, are in :mod:`.c04_9_ad
 * ``beyond-sec-4.1.5``: the exact supremum of the optimal-policy loss of Sec. 4.1.5 is
   ``min(2 * Eq. 4.11, V_MAX)``: the factor 2 is attained whenever ``2 * Eq. 4.11 <= V_MAX``.
 
-The closed forms are the functions ``sup_*`` below; each claim checks its closed form against
-a witness (exact evaluation of concrete models, premises measured) and against the search.
+The closed forms are the sharp bounds of :mod:`simlemma.bounds` (``sharp``, ``sharp_vmax``,
+``options_sharp``, ``optimal_policy_loss_sharp``) and their witnesses those of
+:mod:`simlemma.witnesses`; each claim checks its closed form against a witness (exact evaluation
+of concrete models, premises measured) and against the search.
 """
 
 from __future__ import annotations
@@ -26,122 +28,21 @@ import sympy as sp
 
 import tabular
 from simlemma import bounds, premises, witnesses
-from tabular import MDP, OptionModel
+from tabular import OptionModel
 
 from .. import adversarial as adv
 from ..ledger import Evidence, Profile, Status, check, claim
 from ._search_settings import _ATTAIN, _ITERS, _MATCH, _ROUND, _rel, _seed
 
-__all__ = [
-    "sup_vmax",
-    "sup_options",
-    "sup_single_state",
-    "sup_policy_loss",
-    "vmax_witness",
-    "options_witness",
-    "single_state_witness",
-    "policy_loss_witness",
-]
-
-
-# --------------------------------------------------------------------------------------------
-# Closed forms (our results) and the witnesses that attain them.
-# --------------------------------------------------------------------------------------------
-
-
-def sup_vmax(gamma: float, eps_t: float, eps_r: float, v_max: float) -> float:
-    r"""Exact supremum of ``|V - V_hat|`` under Theorem 2's premises: ``min(Eq. 4.13, v_max)``.
-
-    Upper bound: Eq. 4.13 (Theorem 2) and ``v_max`` (both values lie in ``[0, v_max]``).
-    Attained: for ``eps_r <= (1 - gamma) v_max`` by the thesis's witness (Sec. 4.2.1), for
-    ``eps_r >= (1 - gamma) v_max`` by :func:`vmax_witness`. Eq. 4.13 minus ``v_max`` equals
-    ``(eps_r - (1 - gamma) v_max) / (1 - gamma (1 - eps_t / 2))``, so the ``min`` switches
-    exactly at the thesis's condition.
-    """
-    return min(bounds.tight_vmax(gamma, eps_t, eps_r, v_max), v_max)
-
-
-def vmax_witness(gamma: float, v_max: float) -> tuple[MDP, MDP]:
-    """One self-looping state: ``R = (1 - gamma) v_max`` (so ``V = v_max``), ``R_hat = 0``
-    (``V_hat = 0``). Errors: ``eps_t = 0``, ``eps_r = (1 - gamma) v_max``."""
-    P = np.ones((1, 1, 1))
-    return MDP(P, np.array([[(1.0 - gamma) * v_max]]), gamma), MDP(P, np.zeros((1, 1)), gamma)
+__all__ = ["sup_options"]
 
 
 def sup_options(gamma: float, eps_t: float, eps_r: float, n_states: int, r_max: float = 1.0):
-    r"""Exact supremum of the options gap under Eq. B.1 (per-entry ``eps_t``, zero diagonal).
-
-    ``n >= 2``: ``r_max / (1 - gamma) - (r_max - eps_r) / (1 - o)`` with overlap
-    ``o = max(0, gamma - (n - 1) eps_t)``; equal to the printed bound (appendix B.3) when
-    ``(n - 1) eps_t <= gamma`` and smaller otherwise. ``n = 1``: a zero-diagonal option cannot
-    move, so ``V = R`` and the supremum is ``eps_r``.
-    """
+    """:func:`simlemma.bounds.options_sharp`, extended to ``n = 1``: a zero-diagonal option
+    with one state cannot move, so ``V = R`` and the supremum is ``eps_r``."""
     if n_states == 1:
         return eps_r
-    o = max(0.0, gamma - (n_states - 1) * eps_t)
-    return r_max / (1.0 - gamma) - (r_max - eps_r) / (1.0 - o)
-
-
-def options_witness(gamma: float, eps_t: float, eps_r: float, n_states: int, r_max: float = 1.0):
-    """Uniform off-diagonal entries ``gamma / (n - 1)``, reward ``r_max``; the estimate lowers
-    each entry by ``min(eps_t, gamma / (n - 1))`` and the reward by ``eps_r`` (appendix B.3.1
-    when ``(n - 1) eps_t <= gamma``; otherwise the estimate's options never move)."""
-    n = n_states
-    entry = gamma / (n - 1)
-    entry_hat = max(entry - eps_t, 0.0)
-    off = 1.0 - np.eye(n)
-    om = OptionModel((entry * off)[:, None, :], np.full((n, 1), r_max), gamma)
-    om_hat = OptionModel((entry_hat * off)[:, None, :], np.full((n, 1), r_max - eps_r), gamma)
-    return om, om_hat
-
-
-def sup_single_state(gamma: float, eps_r: float) -> float:
-    """Exact supremum with one state (any ``eps_t``): ``eps_r / (1 - gamma)``. Both models
-    must send all mass back to the state, so only rewards differ."""
-    return eps_r / (1.0 - gamma)
-
-
-def single_state_witness(gamma: float, eps_r: float, r_max: float = 1.0) -> tuple[MDP, MDP]:
-    P = np.ones((1, 1, 1))
-    return MDP(P, np.array([[r_max]]), gamma), MDP(P, np.array([[r_max - eps_r]]), gamma)
-
-
-def sup_policy_loss(gamma: float, eps_t: float, eps_r: float, r_max: float = 1.0) -> float:
-    """Exact supremum of ``V*(s) - V^{pi_hat*}(s)`` (Sec. 4.1.5): ``min(2 * Eq. 4.11, V_MAX)``."""
-    return min(bounds.optimal_policy_loss(gamma, eps_t, eps_r, r_max), r_max / (1.0 - gamma))
-
-
-def policy_loss_witness(
-    gamma: float, eps_t: float, eps_r: float, r_max: float = 1.0, slack: float = 0.0
-) -> tuple[MDP, MDP, float]:
-    r"""Three states ``s0, z, h`` (``z``, ``h`` absorbing with rewards 0 and ``r_max``), two
-    actions at ``s0``; ``e = eps_t / 2``:
-
-    * ``a``: ``M``: reward ``r_max``, stay. ``M_hat``: reward ``r_max - eps_r``, stay w.p.
-      ``1 - e``, fall to ``z`` w.p. ``e``.
-    * ``b``: ``M``: reward ``c``, stay w.p. ``1 - e``, fall to ``z`` w.p. ``e``. ``M_hat``:
-      reward ``c + eps_r``, stay w.p. ``1 - e``, jump to ``h`` w.p. ``e``.
-
-    With ``c = max(0, r_max - 2 eps_r - gamma e r_max / (1 - gamma)) + slack``, ``b`` is optimal
-    in ``M_hat`` (tied with ``a`` when ``slack = 0`` and ``c > 0``, strictly otherwise) and ``a``
-    in ``M``; the loss at ``s0`` is ``V_MAX - c / (1 - gamma + gamma e)``, which equals
-    ``min(2 * Eq. 4.11, V_MAX)`` at ``slack = 0``. Returns ``(M, M_hat, c)``.
-    """
-    e = eps_t / 2.0
-    c = max(0.0, r_max - 2.0 * eps_r - gamma * e * r_max / (1.0 - gamma)) + slack
-    z, h = 1, 2
-    P = np.zeros((3, 2, 3))
-    P_hat = np.zeros((3, 2, 3))
-    for m in (P, P_hat):
-        m[z, :, z] = 1.0
-        m[h, :, h] = 1.0
-    P[0, 0, 0] = 1.0
-    P_hat[0, 0, 0], P_hat[0, 0, z] = 1.0 - e, e
-    P[0, 1, 0], P[0, 1, z] = 1.0 - e, e
-    P_hat[0, 1, 0], P_hat[0, 1, h] = 1.0 - e, e
-    R = np.array([[r_max, c], [0.0, 0.0], [r_max, r_max]])
-    R_hat = np.array([[r_max - eps_r, c + eps_r], [0.0, 0.0], [r_max, r_max]])
-    return MDP(P, R, gamma), MDP(P_hat, R_hat, gamma), c
+    return bounds.options_sharp(gamma, eps_t, eps_r, n_states, r_max)
 
 
 # --------------------------------------------------------------------------------------------
@@ -191,10 +92,11 @@ def vmax_witnesses_attain_closed_form(profile: Profile) -> Evidence:
     rows, worst = [], 0.0
     ok = True
     for g, et, er, vm, _ in VMAX_CASES[:4]:
-        m, mh = vmax_witness(g, vm)
-        v, vh = tabular.evaluate(m, [0]), tabular.evaluate(mh, [0])
+        w = witnesses.sharp_vmax(g, et, er, vm)
+        m, mh = w.mdp, w.mdp_hat
+        v, vh = tabular.evaluate(m, w.policy), tabular.evaluate(mh, w.policy)
         gap = float(v[0] - vh[0])
-        err = _rel(gap, sup_vmax(g, et, er, vm))
+        err = _rel(gap, bounds.sharp_vmax(g, et, er, vm))
         worst = max(worst, err)
         meas_t, meas_r = premises.transition_error(m, mh), premises.reward_error(m, mh)
         ok &= bool(meas_t <= et and meas_r <= er and v.max() <= vm * (1 + 1e-15) and vh.min() >= 0)
@@ -203,7 +105,7 @@ def vmax_witnesses_attain_closed_form(profile: Profile) -> Evidence:
     for g, et, er, vm, _ in VMAX_CASES[4:]:
         w = witnesses.tight_vmax(g, et, er, vm)  # the thesis's witness, Sec. 4.2.1
         wc = w.check()
-        err = _rel(wc.gap, sup_vmax(**w.params))
+        err = _rel(wc.gap, bounds.sharp_vmax(**w.params))
         worst = max(worst, err)
         ok &= bool(wc.eps_t <= et + 1e-15 and wc.eps_r <= er + 1e-15 and wc.reward_min >= 0)
         rows.append({"gamma": g, "eps_t": et, "eps_r": er, "v_max": vm, "gap": wc.gap,
@@ -227,10 +129,10 @@ def vmax_search_matches_closed_form(profile: Profile) -> Evidence:
     for k, (g, et, er, vm, S) in enumerate(VMAX_CASES):
         r = adv.worst_gap_search_vmax(g, et, er, S, v_max=vm, restarts=profile.restarts,
                                       iters=_ITERS, seed=_seed(profile, "beyond-thm-2", k))
-        q = r.gap / sup_vmax(g, et, er, vm)
+        q = r.gap / bounds.sharp_vmax(g, et, er, vm)
         ratios.append(q)
         rows.append({"gamma": g, "eps_t": et, "eps_r": er, "v_max": vm, "n_states": S,
-                     "gap": r.gap, "closed_form": sup_vmax(g, et, er, vm),
+                     "gap": r.gap, "closed_form": bounds.sharp_vmax(g, et, er, vm),
                      "ratio_eq_4_13": r.ratios["tight_vmax"], "ratio_closed_form": q})
     passed = max(ratios) <= 1.0 + _ROUND and min(ratios) >= 1.0 - _MATCH
     return Evidence(
@@ -285,7 +187,8 @@ def options_witness_attains(profile: Profile) -> Evidence:
             om = OptionModel(np.zeros((1, 1, 1)), np.array([[1.0]]), g)
             om_hat = OptionModel(np.zeros((1, 1, 1)), np.array([[1.0 - er]]), g)
         else:
-            om, om_hat = options_witness(g, et, er, n)
+            w = witnesses.options_sharp(g, et, er, n)
+            om, om_hat = w.mdp, w.mdp_hat
         gap = float(np.max(tabular.option_value_gap(om, om_hat, np.zeros(n, dtype=np.int64))))
         closed = sup_options(g, et, er, n)
         err = _rel(gap, closed) if closed > 0 else abs(gap)
@@ -359,8 +262,9 @@ def single_state_exact(profile: Profile) -> Evidence:
     for k, (g, et, er, A) in enumerate(SMALL_CASES):
         r = adv.worst_gap_search(g, et, er, 1, A, restarts=profile.restarts, iters=_ITERS // 3,
                                  seed=_seed(profile, "beyond-small-S", k))
-        closed = sup_single_state(g, er)
-        m, mh = single_state_witness(g, er)
+        closed = bounds.sharp(g, et, er, n_states=1)
+        w1 = witnesses.sharp(g, et, er, n_states=1)
+        m, mh = w1.mdp, w1.mdp_hat
         w = float(tabular.value_gap(m, mh, [0])[0])
         worst_w = max(worst_w, _rel(w, closed))
         ratios.append(r.gap / closed)
@@ -433,12 +337,13 @@ def policy_loss_witness_attains(profile: Profile) -> Evidence:
     rows, worst, ok = [], 0.0, True
     for g, et, er in LOSS_CASES:
         for slack in (0.0, 1e-7):
-            m, mh, c = policy_loss_witness(g, et, er, slack=slack)
+            w = witnesses.optimal_policy_loss_sharp(g, et, er, slack=slack)
+            m, mh, c = w.mdp, w.mdp_hat, float(w.mdp.R[0, 1])
             q_hat = tabular.evaluate_q(mh, [1, 0, 0])
             b_optimal = bool(q_hat[0, 0] <= q_hat[0, 1] + 1e-12 * (1 + abs(q_hat[0, 1])))
             v_star = tabular.policy_iteration(m).v
             loss = float(v_star[0] - tabular.evaluate(m, [1, 0, 0])[0])
-            closed = sup_policy_loss(g, et, er)
+            closed = bounds.optimal_policy_loss_sharp(g, et, er)
             ok &= b_optimal and premises.transition_error(m, mh) <= et + 1e-15
             ok &= premises.reward_error(m, mh) <= er + 1e-15
             ok &= bool(m.R.min() >= 0 and mh.R.min() >= 0 and max(m.R.max(), mh.R.max()) <= 1)

@@ -48,6 +48,8 @@ from typing import Any
 import numpy as np
 import scipy.sparse as sp
 
+from .._format import markdown_table, table
+from .._format import seconds as _seconds
 from .machine import machine
 
 #: Thresholds of the targets (ratios are measured / floor unless noted).
@@ -470,11 +472,7 @@ def run(quick: bool = False, repeat: int | None = None,
 
 
 def _fmt_seconds(s: float) -> str:
-    if not np.isfinite(s):
-        return "-"
-    if s < 1e-3:
-        return f"{s * 1e6:.3g} us"
-    return f"{s * 1e3:.3g} ms" if s < 1 else f"{s:.3g} s"
+    return _seconds(s)
 
 
 def table_rows(report: dict[str, Any]) -> tuple[list[str], list[list[str]]]:
@@ -482,8 +480,8 @@ def table_rows(report: dict[str, Any]) -> tuple[list[str], list[list[str]]]:
     rows = [
         [
             c["case"],
-            f"{c['S']:,}",
-            str(c["A"]),
+            f"{c['S']:,}" if c["S"] else "-",
+            str(c["A"]) if c["A"] else "-",
             c["method"],
             _fmt_seconds(c["seconds"]),
             _fmt_seconds(c.get("median_seconds", c["seconds"])),
@@ -492,6 +490,14 @@ def table_rows(report: dict[str, Any]) -> tuple[list[str], list[list[str]]]:
         for c in report["cases"]
     ]
     return head, rows
+
+
+#: Alignment of the columns of :func:`table_rows` (numbers to the right).
+_ALIGN = "lrrlrrl"
+
+
+def _verdict(t: dict[str, Any]) -> str:
+    return "SKIP" if t["pass"] is None else ("PASS" if t["pass"] else "FAIL")
 
 
 def machine_line(report: dict[str, Any]) -> str:
@@ -511,14 +517,10 @@ def machine_line(report: dict[str, Any]) -> str:
 
 
 def to_markdown(report: dict[str, Any]) -> str:
-    lines = ["| target | measured | result |", "|---|---|---|"]
-    lines += [
-        f"| {t['target']} | {t['measured']} | {'PASS' if t['pass'] else 'FAIL'} |"
-        for t in report["targets"]
-    ]
+    lines = [markdown_table(["target", "measured", "result"],
+                            [[t["target"], t["measured"], _verdict(t)] for t in report["targets"]])]
     head, rows = table_rows(report)
-    lines += ["", "| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
-    lines += ["| " + " | ".join(r) + " |" for r in rows]
+    lines += ["", markdown_table(head, rows, align=_ALIGN)]
     s = report["settings"]
     lines += ["", f"Machine: {machine_line(report)}. Best and median of {s['best_of']} after a "
               "warm-up."]  # fmt: skip
@@ -527,13 +529,11 @@ def to_markdown(report: dict[str, Any]) -> str:
 
 def print_report(report: dict[str, Any]) -> None:
     head, rows = table_rows(report)
-    widths = [max(len(x) for x in col) for col in zip(head, *rows, strict=True)]
-    print("  ".join(h.ljust(w) for h, w in zip(head, widths, strict=True)).rstrip())
-    for r in rows:
-        print("  ".join(x.ljust(w) for x, w in zip(r, widths, strict=True)).rstrip())
+    print(table(head, rows, align=_ALIGN))
     print()
-    for t in report["targets"]:
-        print(f"{'PASS' if t['pass'] else 'FAIL'}  {t['target']}: {t['measured']}")
+    print(table(["result", "measured", "target"],
+                [[_verdict(t), t["measured"], t["target"]] for t in report["targets"]],
+                ))  # fmt: skip
     s = report["settings"]
     print(f"\nmachine: {machine_line(report)}")
     print(
@@ -545,7 +545,8 @@ def print_report(report: dict[str, Any]) -> None:
 
 
 def cmd_bench(args: argparse.Namespace) -> int:
-    from simlemma_app.cli import UsageError
+    from simlemma_app.cli import UsageError, output_file
+    from tabular.sweep import write_atomic
 
     if args.repeat is not None and args.repeat < 1:
         raise UsageError(f"--repeat must be >= 1, got {args.repeat}")
@@ -555,12 +556,15 @@ def cmd_bench(args: argparse.Namespace) -> int:
         bad = [x for x in only if x not in SECTIONS]
         if bad or not only:
             raise UsageError(f"--only {args.only!r}: sections are {', '.join(SECTIONS)}")
+    for path, option in ((args.json, "--json"), (args.markdown, "--markdown")):
+        if path:
+            output_file(path, option)  # before the (long) run, not after it
     report = run(quick=args.quick, repeat=args.repeat, only=only)
     print_report(report)
     if args.json:
-        Path(args.json).write_text(json.dumps(report, indent=2) + "\n")
+        write_atomic(args.json, json.dumps(report, indent=2) + "\n")
     if args.markdown:
-        Path(args.markdown).write_text(to_markdown(report))
+        write_atomic(args.markdown, to_markdown(report))
     return 0
 
 

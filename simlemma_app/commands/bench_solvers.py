@@ -632,6 +632,8 @@ def run(quick: bool = False, repeat: int = 3) -> dict[str, Any]:
 
 
 def _targets(best, sizes, gammas, quick: bool, have_peer: bool) -> list[dict[str, Any]]:
+    from .._format import seconds
+
     k = TARGETS["speedup"]
     S_t = TARGETS["target_S"] if not quick else max(sizes)
     g_t = TARGETS["target_gamma"]
@@ -665,7 +667,7 @@ def _targets(best, sizes, gammas, quick: bool, have_peer: bool) -> list[dict[str
         if peer_key is None or ours is None:
             return math.nan, "no certified run to compare"
         peer = best[peer_key, S, gamma]
-        return peer / ours, f"{peer / ours:.1f}x ({peer:.4g} s vs {ours:.4g} s)"
+        return peer / ours, f"{peer / ours:.1f}x ({seconds(peer)} vs {seconds(ours)})"
 
     name, _ = fastest_peer(S_t, g_t)
     ratio, text = speedup(name, S_t, g_t)
@@ -702,21 +704,20 @@ def _targets(best, sizes, gammas, quick: bool, have_peer: bool) -> list[dict[str
     return out
 
 
+def _sci(x: float | None) -> str:
+    """An error or certificate: two significant digits in scientific notation, the same
+    format for the whole column (``3.5e-14``, ``1.0e-06``); ``-`` for none."""
+    if x is None:
+        return "-"
+    return "0" if x == 0 else f"{x:.1e}"
+
+
 def print_report(report: dict[str, Any]) -> None:
     """Print the cases, the findings and the targets (PASS / FAIL / SKIP)."""
-    head = [
-        "S",
-        "gamma",
-        "method",
-        "best",
-        "median",
-        "runs",
-        "iter",
-        "error",
-        "cert",
-        "blas",
-        "note",
-    ]
+    from .._format import seconds, table
+
+    head = ["S", "gamma", "method", "best", "median", "runs", "iter", "error", "cert", "blas",
+            "note"]  # fmt: skip
     rows = []
     for c in report["cases"]:
         rows.append(
@@ -724,27 +725,27 @@ def print_report(report: dict[str, Any]) -> None:
                 f"{c['S']:,}",
                 f"{c['gamma']:g}",
                 c["method"],
-                "-" if c["runs"] == 0 else f"{c['seconds'] * 1e3:.3g} ms",
-                "-" if c["runs"] == 0 else f"{c['median_seconds'] * 1e3:.3g} ms",
+                "-" if c["runs"] == 0 else seconds(c["seconds"]),
+                "-" if c["runs"] == 0 else seconds(c["median_seconds"]),
                 str(c["runs"]),
                 "-" if c["iterations"] is None else str(c["iterations"]),
-                "-" if c["error"] is None else f"{c['error']:.2g}",
-                "-" if c["certificate"] is None else f"{c['certificate']:.2g}",
+                _sci(c["error"]),
+                _sci(c["certificate"]),
                 c["blas_threads"],
                 c["note"],
             ]
         )
-    widths = [max(len(x) for x in col) for col in zip(head, *rows, strict=True)]
-    print("  ".join(h.ljust(w) for h, w in zip(head, widths, strict=True)).rstrip())
-    for r in rows:
-        print("  ".join(x.ljust(w) for x, w in zip(r, widths, strict=True)).rstrip())
+    print(table(head, rows, align="rrlrrrrrrll"))
     print()
     for f in report["findings"]:
         print(f"finding: {f}")
     print()
-    for t in report["targets"]:
-        verdict = "SKIP" if t["pass"] is None else ("PASS" if t["pass"] else "FAIL")
-        print(f"{verdict}  {t['target']}: {t['measured']}")
+    verdicts = [
+        ["SKIP" if t["pass"] is None else ("PASS" if t["pass"] else "FAIL"), t["measured"],
+         t["target"]]
+        for t in report["targets"]
+    ]  # fmt: skip
+    print(table(["result", "measured", "target"], verdicts))
     s = report["settings"]
     print(
         f"\ncertified sup-norm error {s['tol']:g} ({s['tol_kind']}); best of {s['repeat']} after "

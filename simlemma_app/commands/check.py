@@ -4,8 +4,6 @@ from __future__ import annotations
 
 import argparse
 import json
-import os
-import tempfile
 from pathlib import Path
 
 
@@ -15,7 +13,11 @@ def register(sub: argparse._SubParsersAction) -> None:
         help="run the claims ledger (every mathematical claim of the thesis)",
         description="Run every check of the claims ledger (proofs_check): symbolic (sympy), "
         "property-based, adversarial worst-case search, Monte Carlo and proof-step audits. "
-        "Prints a table (id, thesis reference, status, evidence) and a summary line, writes "
+        "Prints a table (id, thesis reference, status, evidence), a summary line and the "
+        "coverage of the thesis's numbered equations by the whole ledger (an entry covers the "
+        "equations its reference cites; definitions have entries with the status "
+        "'definition', whose checks compare the implementing code with the printed formula), "
+        "writes "
         "paper/claims.md (generated), and exits 1 when a claim does not earn its recorded "
         "status. worst=R is the largest measured/claimed ratio over the instances tried "
         "(<= 1 for a bound that holds, 1 when attained).",
@@ -24,9 +26,9 @@ def register(sub: argparse._SubParsersAction) -> None:
         "--profile",
         choices=("quick", "full"),
         default="quick",
-        help="quick (default): 10-20 s on two cores once the validation records are stored "
-        "(the first run trains them, a few minutes); full: many more instances, about 2.5 min "
-        "with --jobs 2",
+        help="quick (default): about 20-25 s on two cores once the validation records are "
+        "stored (the first run trains them, 4-5 minutes); full: many more instances, about "
+        "3 min with --jobs 2",
     )
     p.add_argument("--only", help="comma-separated claim ids")
     p.add_argument("--jobs", type=int, default=1, help="parallel workers (joblib)")
@@ -61,10 +63,11 @@ def register(sub: argparse._SubParsersAction) -> None:
 
 def run(args: argparse.Namespace) -> int:
     from proofs_check.ledger import PROFILES, REGISTRY, all_claims
-    from proofs_check.report import summary_line, table, write_claims_md
+    from proofs_check.report import coverage_line, summary_line, table, write_claims_md
     from proofs_check.runner import default_store, run_ledger
+    from tabular.sweep import write_atomic
 
-    from ..cli import UsageError
+    from ..cli import UsageError, output_dir, output_file
 
     all_claims()
     only = None
@@ -90,8 +93,13 @@ def run(args: argparse.Namespace) -> int:
         store = Path(args.store)
     elif args.profile == "full" and not args.no_store:
         store = default_store(PROFILES["full"])
-    if store is not None and store.exists() and not store.is_dir():
-        raise UsageError(f"--store {str(store)!r} exists and is not a directory")
+    # Every path is checked before the ledger runs, so a bad one costs nothing.
+    if args.json:
+        output_file(args.json, "--json")
+    if not args.no_report:
+        output_file(args.report, "--report")
+    if store is not None:
+        output_dir(store, "--store")
     if args.backend == "dask":
         try:
             from dask.distributed import Client
@@ -120,12 +128,12 @@ def run(args: argparse.Namespace) -> int:
         )
     print(table(res))
     print(summary_line(res))
+    if coverage_line(res):
+        print(coverage_line(res))
     if not args.no_report:
         print(f"wrote {write_claims_md(res, args.report)}")
     if args.json:
         path = Path(args.json)
-        fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", dir=path.parent or ".")
-        with os.fdopen(fd, "w") as f:
-            json.dump(res.to_dict(), f, indent=2, default=str)
-        os.replace(tmp, path)
+        path.parent.mkdir(parents=True, exist_ok=True)
+        write_atomic(path, json.dumps(res.to_dict(), indent=2, default=str))
     return 1 if res.failed else 0

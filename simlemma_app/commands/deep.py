@@ -11,7 +11,8 @@ import json
 import math
 from typing import Any
 
-from simlemma_app.cli import UsageError
+from simlemma_app._format import sig
+from simlemma_app.cli import UsageError, output_dir
 
 HELP = """\
 rules (the target of every update; thesis Eq. 2.5, 2.7, 5.1-5.3, 6.4-6.5):
@@ -96,6 +97,8 @@ def cmd_run(args: argparse.Namespace) -> int:
     if args.env_arg:
         kw["env_kwargs"] = dict(args.env_arg)
     config = check_config(DQNConfig(**kw))  # before the progress bar: errors are one line
+    if args.out is not None:
+        output_dir(args.out, "--out")  # before training, not after
     bar = None
     if not args.no_progress:
         from tqdm.auto import tqdm
@@ -114,14 +117,18 @@ def cmd_run(args: argparse.Namespace) -> int:
             bar.close()
     ret = record.episode_returns
     tail = ret[-10:]
+    mean_tail = (f"mean return of the last {len(tail)} {sig(sum(tail) / len(tail))}" if tail
+                 else "no episode finished, so no mean return")  # fmt: skip
     print(
-        f"{args.env}, rule {args.rule}, novelty {args.novelty or 'none'}, kappa {args.kappa:g}"
-        f"{', clipped' if args.clip else ''}, seed {args.seed}: {args.steps} steps, "
-        f"{len(ret)} episodes, mean return of the last {len(tail)} "
-        f"{(sum(tail) / len(tail)) if tail else float('nan'):.3g}, "
-        f"max Q / V_MAX {record.max_q_over_v_max:.3g}, bonus mean {record.bonus_mean:.3g}; "
-        f"{timings['total']:.1f} s ({args.steps / timings['total']:,.0f} steps/s)"
+        f"requested: {args.env}, rule {args.rule}, novelty {args.novelty or 'none'}, "
+        f"kappa {args.kappa!r}{', clipped' if args.clip else ''}, seed {args.seed}, "
+        f"{args.steps:,} steps   (as given)"
     )
+    print(
+        f"measured:  {len(ret)} episodes, {mean_tail}, "
+        f"max Q / V_MAX {sig(record.max_q_over_v_max)}, bonus mean {sig(record.bonus_mean)}"
+    )
+    print(f"time:      {timings['total']:.1f} s ({args.steps / timings['total']:,.0f} steps/s)")
     if args.out:
         print(f"record written to {args.out}/")
     return 0

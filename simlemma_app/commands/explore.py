@@ -9,10 +9,14 @@ from __future__ import annotations
 
 import argparse
 import json
+import math
+import os
+import tempfile
 import time
 from pathlib import Path
 
-from simlemma_app.cli import UsageError
+from simlemma_app._format import fixed, markdown_table, sig
+from simlemma_app.cli import UsageError, output_dir, output_file
 
 HELP = """\
 numbers:
@@ -52,32 +56,60 @@ def _parse_replan(text: str) -> int | str:
     return k
 
 
-def _fmt(mean: float, se: float) -> str:
-    return f"{mean:,.0f} ± {se:,.0f}" if abs(mean) >= 100 else f"{mean:.3g} ± {se:.2g}"
+def _decimals(values: list[float], digits: int = 4) -> int:
+    """Decimals that give the largest magnitude of a column ``digits`` significant digits
+    (0 for numbers of ``digits`` digits or more): one fixed format for the whole column."""
+    finite = [abs(v) for v in values if math.isfinite(v)]
+    top = max(finite, default=0.0)
+    if top == 0.0 or all(v == int(v) for v in finite):  # counts: no decimals
+        return 0
+    return max(0, min(6, digits - 1 - math.floor(math.log10(top))))
 
 
 def format_table(rows: list[dict]) -> str:
-    """The summary rows as a Markdown table (mean ± standard error)."""
-    lines = [
-        "| agent | seeds | cumulative reward | sample complexity | value regret |",
-        "|---|---:|---:|---:|---:|",
-    ]
-    for r in rows:
-        lines.append(
-            f"| {r['agent']} | {r['n']}"
-            f" | {_fmt(r['cumulative_reward_mean'], r['cumulative_reward_se'])}"
-            f" | {_fmt(r['sample_complexity_mean'], r['sample_complexity_se'])}"
-            f" | {_fmt(r['regret_mean'], r['regret_se'])} |"
-        )
+    """The summary rows as a Markdown table (mean ± standard error), its cells padded so that
+    the columns line up; each column has one number of decimals, for its means and errors
+    (4 significant digits of its largest mean)."""
+    metrics = ("cumulative_reward", "sample_complexity", "regret")
+    oracle = [rows[0]["oracle_reward"]] if rows else []
+    columns = []
+    for key in metrics:
+        values = [r[f"{key}_{part}"] for r in rows for part in ("mean", "se")]
+        d = _decimals(values + (oracle if key == "cumulative_reward" else []))
+
+        def num(x: float, d: int = d) -> str:
+            return fixed(x, d, thousands=True)
+
+        columns.append([f"{num(r[f'{key}_mean'])} ± {num(r[f'{key}_se'])}" for r in rows])
+        if key == "cumulative_reward":
+            oracle_cell = num(oracle[0]) if rows else ""
+    body = [[r["agent"], str(r["n"]), *(c[i] for c in columns)] for i, r in enumerate(rows)]
     if rows:
-        lines.append(f"| oracle (expected) | - | {rows[0]['oracle_reward']:,.0f} | 0 | 0 |")
-    return "\n".join(lines)
+        body.append(["oracle (expected)", "-", oracle_cell, "0", "0"])
+    head = ["agent", "seeds", "cumulative reward", "sample complexity", "value regret"]
+    return markdown_table(head, body, align="lrrrr")
+
+
+def _savefig_atomic(fig, path: Path) -> None:
+    """``fig`` as a PNG at ``path``: a temporary file beside it, then ``os.replace``."""
+    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
+    os.close(fd)
+    try:
+        fig.savefig(tmp, format="png", dpi=120)
+        umask = os.umask(0)
+        os.umask(umask)
+        os.chmod(tmp, 0o666 & ~umask)
+        os.replace(tmp, path)
+    except BaseException:
+        Path(tmp).unlink(missing_ok=True)
+        raise
 
 
 def cmd_explore(args: argparse.Namespace) -> int:
     from tabular import agents as ag
     from tabular import envs
     from tabular import explore as ex
+    from tabular.sweep import write_atomic
 
     if args.env not in envs.ENVIRONMENTS:
         raise UsageError(f"--env {args.env!r} is not one of {sorted(envs.ENVIRONMENTS)}")
@@ -100,7 +132,9 @@ def cmd_explore(args: argparse.Namespace) -> int:
         raise UsageError("--scheduler needs --backend dask")
     if args.epsilon is not None and args.epsilon < 0:
         raise UsageError(f"--epsilon must be >= 0, got {args.epsilon}")
-    out = Path(args.out or f"explore-{args.env}-{args.steps}")
+    out = output_dir(args.out or f"explore-{args.env}-{args.steps}", "--out")
+    if args.timings:
+        output_file(args.timings, "--timings")
     t0 = time.perf_counter()
     res = ex.sweep(
         args.env,
@@ -116,19 +150,21 @@ def cmd_explore(args: argparse.Namespace) -> int:
         scheduler=args.scheduler,
     )
     if args.timings:
-        Path(args.timings).write_text(json.dumps(res.timings, indent=1, sort_keys=True) + "\n")
+        write_atomic(args.timings, json.dumps(res.timings, indent=1, sort_keys=True) + "\n")
     elapsed = time.perf_counter() - t0
     rows = ex.summarize(res.records)
-    (out / "summary.csv").write_text(ex.summary_csv(rows))
-    (out / "runs.csv").write_text(ex.runs_csv(res.records))
-    (out / "summary.json").write_text(json.dumps(rows, indent=1))
+    write_atomic(out / "summary.csv", ex.summary_csv(rows))
+    write_atomic(out / "runs.csv", ex.runs_csv(res.records))
+    write_atomic(out / "summary.json", json.dumps(rows, indent=1))
     fig = ex.plot_learning_curves(
         ex.learning_curves(res.records), title=f"{args.env}, {args.seeds} seeds"
     )
-    fig.savefig(out / "learning_curves.png", dpi=120)
+    _savefig_atomic(fig, out / "learning_curves.png")
     print(format_table(rows))
+    eps = (f"epsilon={args.epsilon!r} (as given)" if args.epsilon is not None else
+           f"epsilon={sig(rows[0]['epsilon'])} (default: 0.1 max_s V*(s))")  # fmt: skip
     print(
-        f"\n{args.env}: {args.steps} steps, epsilon = {rows[0]['epsilon']:.6g}; "
+        f"\n{args.env}: steps={args.steps}, seeds={args.seeds}, {eps}; "
         f"{res.ran} runs computed, {res.loaded} loaded from {out}/ ({elapsed:.1f} s)"
     )
     return 0

@@ -56,7 +56,7 @@ def run(args: argparse.Namespace) -> int:
     from proofs_check.ledger import REGISTRY, all_claims
 
     from .. import paper
-    from ..cli import UsageError
+    from ..cli import UsageError, output_dir
 
     if args.jobs < 1:
         raise UsageError(f"--jobs must be >= 1, got {args.jobs}")
@@ -79,6 +79,9 @@ def run(args: argparse.Namespace) -> int:
             raise UsageError(
                 f"--figures-only: unknown figure(s) {unknown}; known: {sorted(figures.FIGURES)}"
             )
+    output_dir(args.out, "--out")  # before the figures and the ledger run, not after
+    if not args.no_figures:
+        output_dir(args.figures, "--figures")
     if args.pdf and shutil.which("pdflatex") is None:
         print(
             "simlemma paper: pdflatex is not available on PATH; report.pdf will not be built",

@@ -13,7 +13,8 @@ import argparse
 import importlib.util
 from typing import Any
 
-from simlemma_app.cli import UsageError
+from simlemma_app._format import nested, table
+from simlemma_app.cli import UsageError, output_dir
 
 HELP = """\
 experiments (deep.validate; thesis chapters 3, 5, 6):
@@ -54,22 +55,21 @@ def _jobs(text: str) -> int:
 
 
 def print_summary(summary: dict[str, Any]) -> None:
-    """The verdicts, one block each, with the numbers that decided them."""
+    """The verdicts, one block each, with the numbers that decided them: one measured quantity
+    a line, names aligned, every number to 4 significant digits (lists and dicts too)."""
     print(f"{summary['title']} ({summary['profile']} profile, {summary['seeds']} seed(s), "
           f"{summary['runs']} runs)")  # fmt: skip
     for v in summary["verdicts"]:
-        nums = ", ".join(f"{k} {_fmt(x)}" for k, x in v["numbers"].items())
         print(f"  {v['verdict'].upper()}: {v['claim']} [{v['reference']}]")
         print(f"    criterion: {v['criterion']}")
-        print(f"    measured: {nums}")
+        print("    measured:")
+        rows = [[k, _fmt(x)] for k, x in v["numbers"].items()]
+        if rows:
+            print("\n".join(table(["", ""], rows, align="ll", indent="      ").splitlines()[1:]))
 
 
 def _fmt(x: Any) -> str:
-    if isinstance(x, bool) or x is None:
-        return str(x)
-    if isinstance(x, float):
-        return f"{x:.4g}"
-    return str(x)
+    return nested(x, 4)
 
 
 def cmd_validate(args: argparse.Namespace) -> int:
@@ -83,6 +83,7 @@ def cmd_validate(args: argparse.Namespace) -> int:
     if args.backend != "dask" and args.scheduler is not None:
         raise UsageError("--scheduler needs --backend dask")
     out = args.out if args.out is not None else str(default_out(args.name, args.profile))
+    output_dir(out, "--out")  # before any run
     bar = None
     if not args.no_progress:
         from tqdm.auto import tqdm

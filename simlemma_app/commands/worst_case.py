@@ -22,6 +22,8 @@ from pathlib import Path
 
 import numpy as np
 
+from simlemma_app._format import fixed, sig, sig_column, table
+
 _DESCRIPTION = (
     "Exact largest and smallest value of a policy over all models within per-(s, a) L1 "
     "transition radii --eps-t and reward radii --eps-r of M (robust evaluation over "
@@ -32,29 +34,22 @@ _DESCRIPTION = (
 
 
 def _radius(text: str, flag: str) -> float | np.ndarray:
-    from simlemma_app.cli import UsageError
+    from simlemma_app.cli import UsageError, load_npy
 
     try:
         return float(text)
     except ValueError:
         pass
     path = Path(text)
-    if not path.is_file():
+    if not path.exists() and not path.is_symlink():
         raise UsageError(f"{flag}: {text!r} is neither a number nor an existing .npy file")
-    try:
-        return np.load(path, allow_pickle=False)
-    except (OSError, ValueError) as exc:
-        raise UsageError(f"{flag}: cannot read {text!r} as .npy: {exc}") from exc
-
-
-def _fmt(x: float) -> str:
-    return f"{x:.6g}"
+    return load_npy(path, flag)
 
 
 def cmd_worst_case(args: argparse.Namespace) -> int:
     import tabular
     from simlemma import bounds
-    from simlemma_app.cli import UsageError, _load_mdp
+    from simlemma_app.cli import UsageError, _load_mdp, load_npy
     from tabular.robust import worst_case_evaluate
 
     mdp = _load_mdp(args.model, "M")
@@ -66,12 +61,7 @@ def cmd_worst_case(args: argparse.Namespace) -> int:
         policy = tabular.policy_iteration(mdp).policy
         policy_note = "optimal policy of M (policy iteration)"
     else:
-        if not Path(args.policy).is_file():
-            raise UsageError(f"--policy: no such file {args.policy!r}")
-        try:
-            policy = np.load(args.policy, allow_pickle=False)
-        except (OSError, ValueError) as exc:
-            raise UsageError(f"--policy: cannot read {args.policy!r} as .npy: {exc}") from exc
+        policy = load_npy(args.policy, "--policy")
         policy_note = args.policy
     res = worst_case_evaluate(mdp, policy, eps_t, eps_r, r_max=args.r_max)
     et_max = float(res.eps_t.max())
@@ -106,29 +96,33 @@ def cmd_worst_case(args: argparse.Namespace) -> int:
     if args.json:
         print(json.dumps(out, indent=2))
         return 0
-    print(
-        f"S={mdp.n_states}  A={mdp.n_actions}  gamma={mdp.gamma}  policy: {policy_note}\n"
-        f"radii: max eps_t={_fmt(et_max)} (L1)  max eps_r={_fmt(er_max)}"
+    given = f"eps_t={args.eps_t}  eps_r={args.eps_r}" + (
+        "" if args.r_max is None else f"  r_max={args.r_max}"
     )
+    print(f"model      {args.model}: S={mdp.n_states}  A={mdp.n_actions}  "
+          f"gamma={sig(mdp.gamma, 6)}")  # fmt: skip
+    print(f"policy     {policy_note}")
+    print(f"requested  {given}   (as given)")
+    print(f"radii      max eps_t={sig(et_max)} (L1)  max eps_r={sig(er_max)}   (of the set used)")
     tight = bound_rows[0]["value"] if bound_rows else 0.0
     head = ("state", "v_lower", "v", "v_upper", "v - v_lower", "v_upper - v", "width / tight")
-    rows = [
-        (
-            str(s),
-            *(_fmt(x) for x in (lo, v, up, v - lo, up - v)),
-            f"{max(v - lo, up - v) / tight:.4f}" if tight > 0 else "n/a",
-        )
-        for s, (lo, v, up) in enumerate(zip(res.v_lower, res.v, res.v_upper, strict=True))
+    values = [*res.v_lower, *res.v, *res.v_upper]
+    scale = max((abs(float(x)) for x in values), default=0.0)
+    cols = [sig_column(c, scale=scale) for c in (res.v_lower, res.v, res.v_upper)]
+    cols += [sig_column(c, scale=scale) for c in (res.v - res.v_lower, res.v_upper - res.v)]
+    ratios = [
+        fixed(max(v - lo, up - v) / tight) if tight > 0 else "n/a"
+        for lo, v, up in zip(res.v_lower, res.v, res.v_upper, strict=True)
     ]
-    widths = [max(len(r[i]) for r in (head, *rows)) for i in range(len(head))]
-    for r in (head, *rows):
-        print("  ".join(x.ljust(w) for x, w in zip(r, widths, strict=True)).rstrip())
-    print(f"max worst-case width |V - V'| = {_fmt(width)}")
-    print(f"bounds at max eps_t, max eps_r, r_max={_fmt(r_top)} ({r_note}):")
-    for b in bound_rows:
-        ratio = "n/a" if b["ratio"] is None else f"{b['ratio']:.4f}"
-        print(f"  {b['bound']:<8} {_fmt(b['value']):<12} width / bound = {ratio}")
-    if not bound_rows:
+    rows = [[str(s), *(c[s] for c in cols), ratios[s]] for s in range(mdp.n_states)]
+    print(table(head, rows, align="lrrrrrr"))
+    print(f"max worst-case width |V - V'| = {sig_column([width], scale=scale)[0]}")
+    print(f"bounds at max eps_t, max eps_r, r_max={sig(r_top)} ({r_note}):")
+    if bound_rows:
+        brows = [[b["bound"], sig(b["value"]), "n/a" if b["ratio"] is None else fixed(b["ratio"])]
+                 for b in bound_rows]  # fmt: skip
+        print(table(("bound", "value", "width / bound"), brows, align="lrr", indent="  "))
+    else:
         print("  n/a (the reward range is 0, so every gap is 0)")
     return 0
 
