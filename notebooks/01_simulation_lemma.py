@@ -6,7 +6,7 @@
 #       extension: .py
 #       format_name: percent
 #       format_version: '1.3'
-#       jupytext_version: 1.19.7
+#       jupytext_version: 1.19.8
 #   kernelspec:
 #     display_name: Python 3
 #     language: python
@@ -221,6 +221,28 @@ for x in (1e-2, 1e-3, 1e-4):
     ratio = bounds.tight(0.9, x, x) / bounds.classic(0.9, x, x)
     print(f"eps = {x:g}: tight / classic = {ratio:.6f}")
 assert abs(bounds.tight(0.9, 1e-6, 1e-6) / bounds.classic(0.9, 1e-6, 1e-6) - 1) < 1e-4
+
+# %% [markdown]
+# ### When a printed bound is not the supremum: the sharp bounds
+#
+# Theorem 1's bound is attained in every regime, but two of its relatives are not. Twice
+# Eq. 4.11 (the loss of the estimate's optimal policy, Sec. 4.1.5) can exceed `V_MAX`, and
+# Theorem 2's Eq. 4.13 exceeds `V_MAX` once `eps_r > (1 - gamma) V_MAX`. `simlemma.bounds`
+# has, for each family, a `sharp*` function returning the exact supremum, and
+# `simlemma.witnesses` has a pair of models of the same name attaining it. The witness's gap is
+# computed from its two models, not copied from the formula.
+
+# %%
+print("policy loss: printed", bounds.optimal_policy_loss(0.9, 1.0, 0.5),
+      "sharp", bounds.optimal_policy_loss_sharp(0.9, 1.0, 0.5), "V_MAX", 1 / (1 - 0.9))
+loss = witnesses.optimal_policy_loss_sharp(0.9, 1.0, 0.5).check()
+print("its witness: loss", loss.gap, "optimality gap of the two policies", loss.optimality_gap)
+for eps_r in (0.1, 0.2, 0.5):  # (1 - gamma) v_max = 0.2
+    w = witnesses.sharp_vmax(0.9, 0.2, eps_r, 2.0).check()
+    print(f"eps_r = {eps_r}: Eq. 4.13 = {bounds.tight_vmax(0.9, 0.2, eps_r, 2.0):.4f}, "
+          f"sharp = {bounds.sharp_vmax(0.9, 0.2, eps_r, 2.0):.4f}, witness gap = {w.gap:.4f}")
+    assert abs(w.gap - bounds.sharp_vmax(0.9, 0.2, eps_r, 2.0)) < 1e-12
+assert abs(loss.gap - bounds.optimal_policy_loss_sharp(0.9, 1.0, 0.5)) < 1e-12
 
 # %% [markdown]
 # **Takeaways.** The classic proof pays `eps_t / 2` of misplaced mass at every step, as if

@@ -593,9 +593,11 @@ def build_parser() -> argparse.ArgumentParser:
     pb = sub.add_parser(
         "bounds",
         help="table of every applicable bound side by side",
-        description="Print every applicable bound on |V^pi - V_hat^pi| for the given errors, "
-        "with its ratio to the classic bound of its setting (Eq. 4.4, appendix B.2's classic "
-        "finite-horizon bound, or Abel et al.'s options bound). Every numeric option takes a "
+        description="Print every applicable bound on |V^pi - V_hat^pi| (and Sec. 4.1.5's "
+        "optimal-policy loss) for the given errors, with its ratio to the classic bound of its "
+        "setting (Eq. 4.4, appendix B.2's classic finite-horizon bound, or Abel et al.'s "
+        "options bound) and its family's sharp bound: the exact supremum under the same "
+        "premises (attained by 'simlemma witness sharp*'). Every numeric option takes a "
         "comma-separated list; the table covers every combination (a sweep).",
         epilog=SEE_NOTATION,
         formatter_class=fmt,

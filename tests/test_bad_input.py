@@ -108,9 +108,8 @@ def test_a_closed_pipe_is_not_an_error():
 
 
 # ------------------------------------------------------------------ every bound, every argument
-BOUND_FUNCTIONS = ("classic", "tight", "classic_vmax", "tight_vmax", "classic_finite",
-                   "tight_finite", "options_classic", "options_tight", "optimal_policy_loss",
-                   "overlap_drift", "l1_drift", "l1_drift_from_overlap")  # fmt: skip
+#: Every bound of the registry, the sharp ones included.
+BOUND_FUNCTIONS = tuple(info.name for info in bounds.BOUND_INFO)
 GOOD = {"gamma": 0.9, "eps_t": 0.1, "eps_r": 0.05, "r_max": 1.0, "v_max": 10.0, "horizon": 5,
         "n_states": 3, "t": 3}  # fmt: skip
 #: bad value -> the exception it must raise (a ValueError for a wrong number, a TypeError for
@@ -132,12 +131,15 @@ def _bound_cases():
     import inspect
 
     for name in BOUND_FUNCTIONS:
-        params = [p for p in inspect.signature(getattr(bounds, name)).parameters if p in GOOD
-                  and not (name == "optimal_policy_loss" and p == "v_max")]  # fmt: skip
+        signature = inspect.signature(getattr(bounds, name)).parameters
+        params = [p for p in signature if p in GOOD
+                  and not (name.startswith("optimal_policy_loss") and p == "v_max")]  # fmt: skip
         for p in params:
             for kind, (value, exc) in BAD.items():
                 if kind == "huge" and p in ("horizon", "n_states", "t", "v_max", "r_max"):
                     continue  # large values are valid there
+                if kind == "none" and signature[p].default is None:
+                    continue  # None is the documented default (sharp*: models of any size)
                 yield pytest.param(name, params, p, value, exc, id=f"{name}-{p}-{kind}")
 
 
