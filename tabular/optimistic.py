@@ -54,10 +54,8 @@ numpy checks (for the exact message) only when a row fails.
 
 from __future__ import annotations
 
-import functools
 import math
 import os
-import warnings
 from collections.abc import Callable, Iterator
 from dataclasses import dataclass
 from typing import Any
@@ -66,6 +64,7 @@ import numpy as np
 import scipy.sparse as sp
 from numpy.typing import ArrayLike
 
+from ._lp_oracles import Row, solve_cvxpy, solve_highs
 from ._validation import PROB_ATOL, as_float_array, check_distribution_rows, check_eps_t
 
 __all__ = [
@@ -646,11 +645,11 @@ def transition_rows(
 
 
 # --------------------------------------------------------------------------------------------
-# LP oracles
+# LP oracles (tabular._lp_oracles): the rows they solve
 # --------------------------------------------------------------------------------------------
 
 
-def _lp_rows(plan: _Plan) -> Iterator[tuple[str, np.ndarray, np.ndarray, float]]:
+def _lp_rows(plan: _Plan) -> Iterator[Row]:
     """Per row: its label, the (augmented) ``p_hat`` row and ``v`` row, and ``eps_t``."""
     P = plan.p.toarray() if sp.issparse(plan.p) else plan.p
     S, W = plan.S, plan.width
@@ -664,140 +663,6 @@ def _lp_rows(plan: _Plan) -> Iterator[tuple[str, np.ndarray, np.ndarray, float]]
         idx = np.unravel_index(n, plan.lead) if plan.lead else ()
         label = "p_hat" + (f"[{', '.join(str(int(i)) for i in idx)}]" if idx else "")
         yield label, p, v, 2.0 * float(plan.half[n])
-
-
-@functools.lru_cache(maxsize=16)
-def _highs_matrices(W: int) -> tuple[sp.csr_matrix, sp.csr_matrix]:
-    """``A_ub x <= b_ub`` and ``A_eq x = b_eq`` for ``x = [p, d]`` (``2W`` variables)."""
-    eye = sp.identity(W, format="csr")
-    zeros, ones = sp.csr_matrix((1, W)), sp.csr_matrix(np.ones((1, W)))
-    a_ub = sp.vstack(
-        [sp.hstack([eye, -eye]), sp.hstack([-eye, -eye]), sp.hstack([zeros, ones])], format="csr"
-    )
-    a_eq = sp.hstack([ones, zeros], format="csr")
-    return a_ub, a_eq
-
-
-#: HiGHS's default feasibility tolerance (1e-7) lets its optimum overshoot the L1 budget by
-#: that much, which moves the value by ~1e-8 (seen on rows with masses ~3e-8); 1e-10 is the
-#: tightest HiGHS accepts and makes the oracle agree with the exact greedy rule to ~1e-12.
-_HIGHS_OPTIONS = {"primal_feasibility_tolerance": 1e-10, "dual_feasibility_tolerance": 1e-10}
-
-
-def _solve_highs(plan: _Plan) -> tuple[np.ndarray, np.ndarray]:
-    from scipy.optimize import linprog
-
-    a_ub, a_eq = _highs_matrices(plan.width)
-    values, xs = np.empty(plan.n_rows), np.empty((plan.n_rows, plan.width))
-    for n, (label, p, v, eps) in enumerate(_lp_rows(plan)):
-        res = linprog(
-            np.concatenate([-v, np.zeros_like(v)]),
-            A_ub=a_ub,
-            b_ub=np.concatenate([p, -p, [eps]]),
-            A_eq=a_eq,
-            b_eq=[p.sum()],
-            bounds=(0, None),
-            method="highs",
-            options=_HIGHS_OPTIONS,
-        )
-        if res.status != 0:
-            raise RuntimeError(
-                f"HiGHS (scipy.optimize.linprog) failed on row {label} (eps_t={eps!r}): "
-                f"status {res.status}, {res.message}"
-            )
-        xs[n] = res.x[: plan.width]
-        values[n] = v @ xs[n]
-    return values, xs
-
-
-def _build_cvxpy_problem(W: int) -> tuple[Any, ...]:
-    import cvxpy as cp
-
-    x = cp.Variable(W, nonneg=True)
-    p = cp.Parameter(W, nonneg=True)
-    v = cp.Parameter(W)
-    eps = cp.Parameter(nonneg=True)
-    total = cp.Parameter(nonneg=True)
-    prob = cp.Problem(cp.Maximize(v @ x), [cp.sum(x) == total, cp.norm1(x - p) <= eps])
-    return cp, prob, x, p, v, eps, total
-
-
-#: One parametrised problem per width, reused across rows (cvxpy compiles it once).
-_cvxpy_problem = functools.lru_cache(maxsize=16)(_build_cvxpy_problem)
-
-
-def _feasible(x: np.ndarray | None, p: np.ndarray, eps: float, tol: float = 1e-9) -> bool:
-    """Whether ``x`` is in the L1 ball of radius ``eps`` around ``p`` with ``p``'s mass, to
-    ``tol``."""
-    if x is None or not np.all(np.isfinite(x)):
-        return False
-    return bool(
-        x.min() >= -tol
-        and abs(x.sum() - p.sum()) <= tol
-        and np.abs(x - p).sum() <= eps + tol
-    )
-
-
-def _solve_cvxpy(plan: _Plan) -> tuple[np.ndarray, np.ndarray]:
-    try:
-        cp, prob, x, p_par, v_par, eps_par, total_par = _cvxpy_problem(plan.width)
-    except ImportError as exc:  # pragma: no cover - cvxpy is a dependency
-        raise ModuleNotFoundError("method='cvxpy' needs cvxpy (pip install cvxpy)") from exc
-    opts: dict[str, Any] = {}
-    if "CLARABEL" in cp.installed_solvers():
-        opts = {
-            "solver": cp.CLARABEL,
-            "tol_gap_abs": 1e-12,
-            "tol_gap_rel": 1e-12,
-            "tol_feas": 1e-12,
-            "tol_ktratio": 1e-10,
-            "max_iter": 500,
-        }
-    values, xs = np.empty(plan.n_rows), np.empty((plan.n_rows, plan.width))
-    for n, (label, p, v, eps) in enumerate(_lp_rows(plan)):
-        if eps == 0.0:
-            # The L1 ball of radius 0 is the single point p_hat; an interior point method
-            # would only return it to within its feasibility tolerance (about 1e-9).
-            xs[n] = p
-            values[n] = v @ p
-            continue
-        p_par.value, v_par.value, eps_par.value, total_par.value = p, v, eps, p.sum()
-        failed = False
-        with warnings.catch_warnings():
-            warnings.filterwarnings("ignore", message="Solution may be inaccurate")
-            try:
-                prob.solve(**opts)
-            except cp.SolverError:  # e.g. Clarabel stalling at the tight tolerances
-                failed = True
-        x_row = x
-        if not failed and prob.status == cp.OPTIMAL_INACCURATE and _feasible(x.value, p, eps):
-            # At the tight tolerances above, tiny radii (eps_t ~ 1e-9) can end "inaccurate"
-            # although the point is feasible to 1e-9 (checked here, independently of the
-            # solver) and its value is within ~1e-9 of the optimum: accept it.
-            xs[n] = x.value
-            values[n] = v @ xs[n]
-            continue
-        if (failed or prob.status == cp.OPTIMAL_INACCURATE) and opts:
-            # Tiny radii (eps_t ~ 1e-9) can stall the interior point at the tight tolerances;
-            # solve this row once more, from scratch, at the solver's default tolerances.
-            _, fresh, x_row, fp, fv, fe, ft = _build_cvxpy_problem(plan.width)
-            fp.value, fv.value, fe.value, ft.value = p, v, eps, p.sum()
-            try:
-                fresh.solve(solver=opts["solver"])
-                status, solver = fresh.status, fresh.solver_stats.solver_name
-            except cp.SolverError:
-                status, solver = "solver error", opts["solver"]
-        elif failed:
-            status, solver = "solver error", "default solver"
-        else:
-            status, solver = prob.status, prob.solver_stats.solver_name
-        if status != cp.OPTIMAL:
-            raise RuntimeError(
-                f"cvxpy ({solver}) failed on row {label} (eps_t={eps!r}): status {status!r}"
-            )
-        xs[n] = x_row.value
-        values[n] = v @ xs[n]
-    return values, xs
 
 
 # --------------------------------------------------------------------------------------------
@@ -814,9 +679,9 @@ def _expectation(p_hat, v, eps_t, method, v_extra, sign, extra_name):
         need_order=not sparse_fused,
     )  # fmt: skip
     if method == "highs":
-        out = _solve_highs(plan)[0]
+        out = solve_highs(_lp_rows(plan), plan.n_rows, plan.width)[0]
     elif method == "cvxpy":
-        out = _solve_cvxpy(plan)[0]
+        out = solve_cvxpy(_lp_rows(plan), plan.n_rows, plan.width)[0]
     elif K is None:
         sparse = sp.issparse(plan.p)
         out = _sparse_expectation_numpy(plan) if sparse else _dense_expectation_numpy(plan)
@@ -835,7 +700,8 @@ def _transition(p_hat, v, eps_t, method, v_extra, sign, extra_name):
     plan = _plan(p_hat, v, eps_t, v_extra, sign=sign, extra_name=extra_name, check_rows=True)
     sparse = sp.issparse(plan.p)
     if method in ("highs", "cvxpy"):
-        out = (_solve_highs if method == "highs" else _solve_cvxpy)(plan)[1]
+        solve = solve_highs if method == "highs" else solve_cvxpy
+        out = solve(_lp_rows(plan), plan.n_rows, plan.width)[1]
         if sparse:
             out = sp.csr_matrix(out)
     elif sparse:
