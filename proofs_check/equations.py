@@ -24,6 +24,14 @@ not number (a wrong reference).
 An entry whose status is :attr:`proofs_check.ledger.Status.DEFINITION` states a definition
 and checks that the code implementing it computes the printed formula; the claim modules
 ``c0N_*definitions.py`` hold them.
+
+Every equation also says how its printed form relates to the code (:attr:`Equation.relation`,
+one of the forms of :data:`RELATIONS`): the code computes it as printed; as printed under a
+reading the covering entry states (where the printed symbols leave something open); or a
+corrected form, the printed one being an erratum recorded, with an input on which the two
+disagree, in the named entry; or no code implements it and it is a statement the ledger checks.
+A relation may end with a note on an erratum in the text around the formula (``...; <note>
+(erratum in <id>)``). :func:`relation_errata` lists the entry ids a relation names.
 """
 
 from __future__ import annotations
@@ -37,6 +45,8 @@ __all__ = [
     "Equation",
     "EQUATIONS",
     "KINDS",
+    "RELATIONS",
+    "relation_errata",
     "numbered_in_text",
     "cited_equations",
     "Coverage",
@@ -45,6 +55,23 @@ __all__ = [
 
 #: The two kinds of numbered equation.
 KINDS = ("definition", "claim")
+
+#: The forms an :attr:`Equation.relation` takes (before an optional ``"; <note> (erratum in
+#: <id>)"``): regular expressions over the whole relation's first clause.
+RELATIONS = (
+    r"code = printed",
+    r"code = printed, with a stated reading \(.+\)",
+    r"code = corrected \(erratum in [\w.-]+\)",
+    r"statement only \(no code\)",
+    r"statement only \(no code\), false as printed \(erratum in [\w.-]+\)",
+)
+_RELATION = re.compile(rf"^(?:{'|'.join(RELATIONS)})(?:; [^;]+ \(erratum in [\w.-]+\))*$")
+_ERRATUM_ID = re.compile(r"\(erratum in ([\w.-]+)\)")
+
+
+def relation_errata(relation: str) -> tuple[str, ...]:
+    """The ledger entry ids a relation names as holding an erratum, in order."""
+    return tuple(_ERRATUM_ID.findall(relation))
 
 
 @dataclass(frozen=True)
@@ -61,68 +88,119 @@ class Equation:
         A few words on what it is.
     kind : str
         ``"definition"`` or ``"claim"`` (:data:`KINDS`).
+    relation : str
+        How the printed form relates to the code, one of the forms of :data:`RELATIONS`,
+        e.g. ``"code = printed"`` or ``"code = corrected (erratum in eq-5.2)"``.
     """
 
     number: str
     section: str
     what: str
     kind: str
+    relation: str
 
     def __post_init__(self) -> None:
         if self.kind not in KINDS:
             raise ValueError(f"Equation {self.number}: kind = {self.kind!r} is not one of {KINDS}")
+        if not _RELATION.match(self.relation):
+            raise ValueError(f"Equation {self.number}: relation = {self.relation!r} is not of a "
+                             f"form of RELATIONS")
+
+    @property
+    def errata(self) -> tuple[str, ...]:
+        """The entries its relation names as holding an erratum (:func:`relation_errata`)."""
+        return relation_errata(self.relation)
 
 
 _D, _C = "definition", "claim"
+_P = "code = printed"
+_NO = "statement only (no code)"
 
-#: Every numbered equation of the thesis, in the order of the text.
+
+def _read(reading: str) -> str:
+    return f"code = printed, with a stated reading ({reading})"
+
+
+def _fixed(entry: str) -> str:
+    return f"code = corrected (erratum in {entry})"
+
+
+#: Every numbered equation of the thesis, in the order of the text, with how its printed form
+#: relates to the code (the covering entries check it; chapter 4's bounds are checked against
+#: their printed forms in ``tests/test_equation_coverage.py``).
 EQUATIONS: tuple[Equation, ...] = (
-    Equation("2.1", "2.1.4", "Q-learning update Q <- (1-alpha) Q + alpha (R + gamma max Q')", _D),
-    Equation("2.2", "2.2.3", "Hoeffding L1 radius of the empirical transitions", _C),
-    Equation("2.3", "2.2.3", "Hoeffding radius of the empirical rewards", _C),
-    Equation("2.4", "2.2.3", "the simulation lemma as chapter 2 prints it", _C),
-    Equation("2.5", "2.3.1", "bootstrapped target y = r + gamma max_a' Q(s', a')", _D),
-    Equation("2.6", "2.3.1", "semi-gradient step theta <- theta + (y - Q) grad Q", _D),
-    Equation("2.7", "2.3.5", "bonus-based target y = r + B(s, a) + gamma max_a' Q(s', a')", _D),
-    Equation("3.1", "3.1", "CFN regression f = argmin E[L(s, y)], L the squared error", _D),
-    Equation("3.2", "3.1.1", "second moment of the coin-flip mean, E[z_n^2] = 1/n", _C),
-    Equation("3.3", "3.1.3", "CFN least-squares objective on coin-flip label vectors", _D),
-    Equation("3.4", "3.1.3", "CFN bonus B(s) = sqrt(||f(s)||^2 / d) ~ 1/sqrt(N(s))", _D),
-    Equation("3.5", "3.1.5", "CFN replay priority alpha/n_updates + (1-alpha)||f||^2/d", _D),
-    Equation("4.1", "4.1", "policy-conditioned chain P^pi and reward R^pi", _D),
-    Equation("4.2", "4.1", "transition premise ||P^pi_s - P_hat^pi_s||_1 <= eps_T", _D),
-    Equation("4.3", "4.1", "reward premise ||R^pi - R_hat^pi||_inf <= eps_R", _D),
-    Equation("4.4", "4.1.1", "classic simulation lemma", _C),
-    Equation("4.5", "4.1.1", "Bellman equation V = R + gamma P V (and its series)", _C),
-    Equation("4.6", "4.1.1", "recursion of the classic proof", _C),
-    Equation("4.7", "4.1.2", "L1 distance to the overlap = difference of L1 norms", _C),
-    Equation("4.8", "4.1.2", "overlap identity ||p_bar||_1 = 1 - ||p - p_hat||_1 / 2", _C),
-    Equation("4.9", "4.1.2", "overlap premise ||P_bar^pi_s||_1 >= 1 - eps_T/2", _C),
-    Equation("4.10", "4.1.2", "overlap retained after t steps >= (1 - eps_T/2)^t", _C),
-    Equation("4.11", "4.1.3", "Theorem 1, the tight simulation lemma", _C),
-    Equation("4.12", "4.2", "the proof step of Theorem 2", _C),
-    Equation("4.13", "4.2", "Theorem 2, the V_MAX-dependent bound", _C),
-    Equation("5.1", "5.1", "DOIE's optimistic Q^+ = kappa Q + (1 - kappa) Q_MAX", _D),
-    Equation("5.2", "5.1", "DOIE bootstrap Q <- r + gamma max_a' Q^+(s', a')", _D),
-    Equation("5.3", "5.1", "DOIE acting pi(s) = argmax_a Q^+(s, a)", _D),
-    Equation("5.4", "5.1", "knownness kappa(x) = beta(d_min(x))", _D),
-    Equation("5.5", "5.1", "distance to the nearest observed point d_min", _D),
-    Equation("5.6", "5.1", "kernel beta(d) = 1 / (1 + (d/d0)^2)", _D),
-    Equation("5.7", "5.1", "weighted metric d(x1, x2) = ||A x1 - A x2||_2", _D),
-    Equation("5.8", "5.1.1", "covering-set distance d_hat_min = max(min d - eps, 0)", _D),
-    Equation("5.9", "5.1.1", "covering-set knownness kappa_hat = beta(d_hat_min)", _D),
-    Equation("5.10", "5.1.1", "kappa_hat >= kappa", _C),
-    Equation("5.11", "5.2.3", "value shaping Q_MAX = r_g gamma^(|s_g - s| / v_max) >= Q*", _C),
-    Equation("6.1", "6.1.3", "MBIE's optimistic transition (L1 ball argmax)", _D),
-    Equation("6.2", "6.1.3", "MBIE's optimistic backup", _D),
-    Equation("6.3", "6.2.1", "V_MAX interpolation backup", _D),
-    Equation("6.4", "6.2.2", "VMI with a bonus, and its rewriting as an added term", _D),
-    Equation("6.5", "6.2.2", "lambda = kappa / (gamma V_MAX)", _D),
-    Equation("A.1", "A.1.2", "Var[z_n^2] from the fourth moment", _C),
-    Equation("B.1", "B.3", "options premises: per-entry multi-time errors", _D),
-    Equation("D.1", "D.1", "MBIE's backup (appendix D)", _D),
-    Equation("D.2", "D.1", "distributional Q of the empirical targets", _D),
-    Equation("D.3", "D.1", "distributional MBIE's optimistic Q", _D),
+    Equation("2.1", "2.1.4", "Q-learning update Q <- (1-alpha) Q + alpha (R + gamma max Q')", _D,
+             _read("the unindexed Q of the max is Q_k")),
+    Equation("2.2", "2.2.3", "Hoeffding L1 radius of the empirical transitions", _C,
+             _read("capped at 2, the largest L1 distance")),
+    Equation("2.3", "2.2.3", "Hoeffding radius of the empirical rewards", _C,
+             _read("capped at R_MAX")),
+    Equation("2.4", "2.2.3", "the simulation lemma as chapter 2 prints it", _C,
+             _fixed("eq-2.4")),
+    Equation("2.5", "2.3.1", "bootstrapped target y = r + gamma max_a' Q(s', a')", _D, _P),
+    Equation("2.6", "2.3.1", "semi-gradient step theta <- theta + (y - Q) grad Q", _D,
+             _read("the gradient at (s_t, a_t); step size 1, a learning rate in practice")),
+    Equation("2.7", "2.3.5", "bonus-based target y = r + B(s, a) + gamma max_a' Q(s', a')", _D,
+             _P),
+    Equation("3.1", "3.1", "CFN regression f = argmin E[L(s, y)], L the squared error", _D, _P),
+    Equation("3.2", "3.1.1", "second moment of the coin-flip mean, E[z_n^2] = 1/n", _C, _P),
+    Equation("3.3", "3.1.3", "CFN least-squares objective on coin-flip label vectors", _D, _P),
+    Equation("3.4", "3.1.3", "CFN bonus B(s) = sqrt(||f(s)||^2 / d) ~ 1/sqrt(N(s))", _D, _P),
+    Equation("3.5", "3.1.5", "CFN replay priority alpha/n_updates + (1-alpha)||f||^2/d", _D,
+             _read("n_updates = 1 for a state never sampled, where 1/0 is undefined")
+             + "; the prior normalisation before it (erratum in sec-3.1.5-prior)"),
+    Equation("4.1", "4.1", "policy-conditioned chain P^pi and reward R^pi", _D, _P),
+    Equation("4.2", "4.1", "transition premise ||P^pi_s - P_hat^pi_s||_1 <= eps_T", _D,
+             _read("eps_T the smallest constant satisfying the premise")),
+    Equation("4.3", "4.1", "reward premise ||R^pi - R_hat^pi||_inf <= eps_R", _D,
+             _read("eps_R the smallest constant satisfying the premise")),
+    Equation("4.4", "4.1.1", "classic simulation lemma", _C, _P),
+    Equation("4.5", "4.1.1", "Bellman equation V = R + gamma P V (and its series)", _C, _P),
+    Equation("4.6", "4.1.1", "recursion of the classic proof", _C, _NO),
+    Equation("4.7", "4.1.2", "L1 distance to the overlap = difference of L1 norms", _C, _P),
+    Equation("4.8", "4.1.2", "overlap identity ||p_bar||_1 = 1 - ||p - p_hat||_1 / 2", _C, _P),
+    Equation("4.9", "4.1.2", "overlap premise ||P_bar^pi_s||_1 >= 1 - eps_T/2", _C,
+             _NO + "; Sec. 4.2 cites it as <= (erratum in thm-2-proof)"),
+    Equation("4.10", "4.1.2", "overlap retained after t steps >= (1 - eps_T/2)^t", _C,
+             _NO + "; a line of its derivation uses max for min (erratum in sec-4.1.2-chain)"),
+    Equation("4.11", "4.1.3", "Theorem 1, the tight simulation lemma", _C, _P),
+    Equation("4.12", "4.2", "the proof step of Theorem 2", _C,
+             _NO + "; its derivation cites Eq. 4.9 the wrong way (erratum in thm-2-proof)"),
+    Equation("4.13", "4.2", "Theorem 2, the V_MAX-dependent bound", _C,
+             _P + "; the remark after it names Theorem 2 for Theorem 1 (erratum in "
+             "sec-4.2-remark)"),
+    Equation("5.1", "5.1", "DOIE's optimistic Q^+ = kappa Q + (1 - kappa) Q_MAX", _D,
+             _P + "; the sentence after it is false (erratum in eq-5.1)"),
+    Equation("5.2", "5.1", "DOIE bootstrap, printed Q <- r + max_a' gamma Q^+(s, a') (at s)", _D,
+             _fixed("eq-5.2")),
+    Equation("5.3", "5.1", "DOIE acting pi(s) = argmax_a Q^+(s, a)", _D,
+             _read("ties to the lowest action index")),
+    Equation("5.4", "5.1", "knownness kappa(x) = beta(d_min(x))", _D, _P),
+    Equation("5.5", "5.1", "distance to the nearest observed point d_min", _D, _P),
+    Equation("5.6", "5.1", "kernel beta(d) = 1 / (1 + (d/d0)^2)", _D, _P),
+    Equation("5.7", "5.1", "weighted metric d(x1, x2) = ||A x1 - A x2||_2", _D, _P),
+    Equation("5.8", "5.1.1", "covering-set distance d_hat_min = max(min d - eps, 0)", _D, _P),
+    Equation("5.9", "5.1.1", "covering-set knownness kappa_hat = beta(d_hat_min)", _D, _P),
+    Equation("5.10", "5.1.1", "kappa_hat >= kappa", _C,
+             _NO + "; its proof is cited as 'Appendix A' and headed 'Equation 11' (erratum in "
+             "eq-5.10)"),
+    Equation("5.11", "5.2.3", "value shaping Q_MAX = r_g gamma^(|s_g - s| / v_max) >= Q*", _C,
+             _NO + ", false as printed (erratum in eq-5.11)"),
+    Equation("6.1", "6.1.3", "MBIE's optimistic transition (L1 ball argmax)", _D,
+             _read("V_hat_i the value the backup multiplies; footnote 2's V_MAX state optional")),
+    Equation("6.2", "6.1.3", "MBIE's optimistic backup", _D, _fixed("eq-6.2")),
+    Equation("6.3", "6.2.1", "V_MAX interpolation backup", _D, _P),
+    Equation("6.4", "6.2.2", "VMI with a bonus, and its rewriting as an added term", _D, _P),
+    Equation("6.5", "6.2.2", "lambda = kappa / (gamma V_MAX)", _D,
+             _read("the weight lambda B clipped to [0, 1]")),
+    Equation("A.1", "A.1.2", "Var[z_n^2] from the fourth moment", _C, _P),
+    Equation("B.1", "B.3", "options premises: per-entry multi-time errors", _D,
+             _read("the o-th option approximates the o-th; the smallest eps_T, eps_R")),
+    Equation("D.1", "D.1", "MBIE's backup (appendix D)", _D,
+             _read("V_{t-1} is V_hat_{t-1}, and T_hat is chosen against it")),
+    Equation("D.2", "D.1", "distributional Q of the empirical targets", _D,
+             _read("Q_D a probability mass function, its integrals sums")),
+    Equation("D.3", "D.1", "distributional MBIE's optimistic Q", _D, _fixed("eq-D.3")),
 )
 
 _BY_NUMBER = {e.number: e for e in EQUATIONS}
@@ -262,6 +340,7 @@ class Coverage:
             "uncovered": list(self.uncovered),
             "unknown": [list(u) for u in self.unknown],
             "by_equation": {n: list(ids) for n, ids in self.by_equation},
+            "relations": {e.number: e.relation for e in EQUATIONS},
         }
 
 

@@ -13,6 +13,13 @@ check's own computation: a bound claimed to hold passes when no instance exceede
 recorded as false passes when a counterexample was found and verified; a tightness claim passes
 when a witness attains the bound.
 
+Every reported status also has a *basis* (:data:`BASES`): **proved** when a proof chain of the
+claim (:mod:`proofs_check.proofs`: every step an implication between real quantities,
+discharged by z3 or by a sympy identity, from the premises and named lemmas, with an SMT-LIB 2
+certificate per step) and every proof it cites were discharged; **tested** when the evidence is
+sampled, adversarial or symbolic but not a complete chain. The report never prints a bare
+*holds* for a tested claim: it reads *holds (tested)*, and a proved one *proved*.
+
 The status vocabulary (:class:`Status`): *holds*; *holds and tight*; *holds, but the printed
 proof or text has an error*; *false as printed*; *not checkable here*; for measured claims
 *reproduced at small scale* and *not reproduced at small scale*; and *definition*, the status
@@ -47,6 +54,7 @@ __all__ = [
     "all_claims",
     "run_check",
     "CHECK_KINDS",
+    "BASES",
 ]
 
 
@@ -70,9 +78,17 @@ class Status(enum.StrEnum):
 MEASURED_STATUSES = (Status.REPRODUCED.value, Status.NOT_REPRODUCED.value)
 
 
-#: Kinds of check; every :class:`Evidence` names one.
+#: Kinds of check; every :class:`Evidence` names one. ``"proof-step"`` is a sampled audit of
+#: a printed proof's lines; ``"proof"`` is a proof chain discharged by z3 and sympy
+#: (:mod:`proofs_check.proofs`).
 CHECK_KINDS = ("symbolic", "property", "adversarial", "monte-carlo", "proof-step", "witness",
-               "measurement")
+               "measurement", "proof")
+
+#: The basis of a reported status: ``"proved"`` (a proof chain of the claim, and every proof it
+#: cites, was discharged step by step by z3 or sympy, with certificates), ``"tested"``
+#: (sampled, adversarial and symbolic evidence only), and for the other entries
+#: ``"definition"`` and ``"measured"``.
+BASES = ("proved", "tested", "definition", "measured")
 
 
 @dataclass(frozen=True)

@@ -26,7 +26,7 @@ from .ledger import (
 )
 
 __all__ = ["ClaimResult", "LedgerResult", "run_ledger", "FAILED", "NO_CHECK", "code_fingerprint",
-           "default_store"]
+           "default_store", "display_status"]
 
 #: Reported status of a claim one of whose checks did not pass.
 FAILED = "check failed"
@@ -46,13 +46,58 @@ class ClaimResult:
     erratum: str | None
     ours: bool
     evidence: tuple[dict[str, Any], ...]
+    basis: str = "tested"
+    proof_steps: int = 0
 
     @property
     def ok(self) -> bool:
         return self.status == self.claimed
 
+    @property
+    def display_status(self) -> str:
+        """The status with its basis, as the report prints it: a tested claim never reads a
+        bare *holds* (:data:`proofs_check.ledger.BASES`)."""
+        return display_status(self.status, self.basis)
+
+    @property
+    def basis_text(self) -> str:
+        """``"proved (N steps)"``, ``"tested"``, ``"definition"`` or ``"measured"``."""
+        if self.basis == "proved":
+            return f"proved ({self.proof_steps} steps)"
+        return self.basis
+
     def to_dict(self) -> dict[str, Any]:
-        return {**self.__dict__, "evidence": list(self.evidence), "ok": self.ok}
+        return {**self.__dict__, "evidence": list(self.evidence), "ok": self.ok,
+                "display_status": self.display_status}
+
+
+def display_status(status: str, basis: str) -> str:
+    """``status`` with its ``basis``: *proved* / *proved and tight* for proved claims that
+    hold, *holds (tested)* / *holds and tight (tested)* for tested ones; an erratum status gets
+    ``(proved)`` or ``(tested)`` appended; other statuses are unchanged."""
+    if status == Status.HOLDS.value:
+        return "proved" if basis == "proved" else "holds (tested)"
+    if status == Status.TIGHT.value:
+        return "proved and tight" if basis == "proved" else "holds and tight (tested)"
+    if status == Status.TEXT_ERROR.value:
+        return f"{status} ({'proved' if basis == 'proved' else 'tested'})"
+    if status == Status.FALSE.value and basis == "proved":
+        return f"{status} (proved)"
+    return status
+
+
+def _basis(c: Claim, status: str, evidence: list[dict[str, Any]]) -> tuple[str, int]:
+    """Proved when the claim earned its status and a proof chain among its checks was
+    discharged completely (the chain and every proof it cites)."""
+    if c.measured:
+        return "measured", 0
+    if Status(c.status) == Status.DEFINITION:
+        return "definition", 0
+    proofs = [e for e in evidence if e["kind"] == "proof"]
+    if status == Status(c.status).value and proofs and all(
+            e["passed"] and e["details"].get("proved") for e in proofs):
+        return "proved", sum(int(e["details"].get("steps", 0)) for e in proofs)
+    return "tested", 0
 
 
 @dataclass(frozen=True)
@@ -75,10 +120,17 @@ class LedgerResult:
             out[c.status] = out.get(c.status, 0) + 1
         return out
 
+    def basis_counts(self) -> dict[str, int]:
+        out: dict[str, int] = {}
+        for c in self.claims:
+            out[c.basis] = out.get(c.basis, 0) + 1
+        return out
+
     def to_dict(self) -> dict[str, Any]:
         return {
             "profile": self.profile,
             "counts": self.counts(),
+            "basis_counts": self.basis_counts(),
             "claims": [c.to_dict() for c in self.claims],
             "coverage": None if self.coverage is None else self.coverage.to_dict(),
         }
@@ -222,16 +274,20 @@ def run_ledger(
     out = []
     for c in claims:
         ev = by_claim.get(c.id, [])
+        earned = _earned(c, ev)
+        basis, steps = _basis(c, earned, ev)
         out.append(
             ClaimResult(
                 id=c.id,
                 reference=c.reference,
                 statement=c.statement,
-                claimed=_claimed(c, _earned(c, ev)),
-                status=_earned(c, ev),
+                claimed=_claimed(c, earned),
+                status=earned,
                 erratum=c.erratum,
                 ours=c.ours,
                 evidence=tuple(ev),
+                basis=basis,
+                proof_steps=steps,
             )
         )
     return LedgerResult(prof.name, time.perf_counter() - t0, tuple(out), coverage(all_claims()))

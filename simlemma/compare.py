@@ -421,7 +421,7 @@ def _compare_options(
     checks: list[BoundCheck] = []
     for premises, et, er in (("policy", eps_t_pi, eps_r_pi), ("uniform", eps_t, eps_r)):
         er_r = min(er, r_top)
-        sharp = _bounds.options_sharp(g, et, er_r, max(n_eff, 2), r_top)
+        sharp = _bounds.options_sharp(g, et, er_r, max(S, 2), r_top, zero_diagonal=zero_diag)
         for name in ("options_classic", "options_tight"):
             value = _bounds.BOUNDS[name](g, et, er_r, max(n_eff, 2), r_top)
             checks.append(_check(name, premises, value, max_gap, sharp))

@@ -205,26 +205,40 @@ def options_sharp(
     eps_r: ArrayLike,
     n_states: ArrayLike,
     r_max: ArrayLike = 1.0,
+    *,
+    zero_diagonal: bool = True,
 ) -> Bound:
     r"""Exact supremum of the options value gap (Sec. 4.1.6, appendix B.3), every ``eps_t``.
 
     .. math::
 
         \sup |V^{\pi_{o^*}}_s - V^{\pi_{\hat o}}_s| = \frac{R_{MAX}}{1-\gamma}
-            - \frac{R_{MAX} - \epsilon_R}{1 - \max(0,\ \gamma - (|S| - 1)\epsilon_T)}
+            - \frac{R_{MAX} - \epsilon_R}{1 - \max(0,\ \gamma - k\,\epsilon_T)}, \qquad
+            k = |S| - 1
 
-    The overlap of two multi-time rows is at least ``max(0, gamma - (|S| - 1) eps_t)``; the
-    printed bound (:func:`simlemma.bounds.options_tight`) uses ``gamma - (|S| - 1) eps_t``
-    even when it is negative. So this equals the printed bound when
-    ``(|S| - 1) eps_t <= gamma`` and is ``r_max / (1 - gamma) - (r_max - eps_r)``, strictly
-    smaller unless ``eps_r = r_max``, otherwise. Attained in both regimes
-    (:func:`simlemma.witnesses.options_sharp`); ledger ``beyond-options``. In code: the printed
-    bound's form with ``(|S| - 1) eps_t`` clipped at ``gamma``.
+    **Premise: a zero diagonal** (the default, ``zero_diagonal=True``): the multi-time models
+    of both option sets have ``P^o[s, s] = 0``, as appendix B.3 assumes (a phi-relative option
+    never ends in the abstract state it started in), so only the ``|S| - 1`` off-diagonal
+    entries of a row can differ. For models whose diagonal may be non-zero pass
+    ``zero_diagonal=False``: all ``|S|`` entries can differ and the supremum has ``k = |S|``
+    (6.4 against 5.5 at ``gamma = 0.9, eps_t = 0.05, eps_r = 0.1, |S| = 3``); this is the
+    value :func:`simlemma.compare` uses when either model has a non-zero diagonal.
+
+    The overlap of two multi-time rows is at least ``max(0, gamma - k eps_t)``; the printed
+    bound (:func:`simlemma.bounds.options_tight`, with ``|S| - 1``) uses ``gamma - (|S| - 1)
+    eps_t`` even when it is negative. So with a zero diagonal this equals the printed bound
+    when ``(|S| - 1) eps_t <= gamma`` and is ``r_max / (1 - gamma) - (r_max - eps_r)``,
+    strictly smaller unless ``eps_r = r_max``, otherwise. Attained in every case
+    (:func:`simlemma.witnesses.options_sharp`, with the same ``zero_diagonal``); proved in the
+    ledger's ``beyond-options``. In code: the printed bound's form with ``k eps_t`` clipped at
+    ``gamma``.
 
     Parameters
     ----------
     gamma, eps_t, eps_r, n_states, r_max : array_like
         As in :func:`simlemma.bounds.options_tight` (``eps_t`` per entry, ``n_states >= 2``).
+    zero_diagonal : bool, optional
+        Whether both models have a zero diagonal (appendix B.3's premise; default ``True``).
 
     Returns
     -------
@@ -235,10 +249,15 @@ def options_sharp(
     ------
     ValueError
         If an argument is NaN, infinite, out of range, or ``n_states`` is not an integer.
+    TypeError
+        If ``zero_diagonal`` is not a bool.
     """
+    if not isinstance(zero_diagonal, bool | np.bool_):
+        raise TypeError(f"zero_diagonal = {zero_diagonal!r} must be True or False")
     scalar = _all_scalar(gamma, eps_t, eps_r, n_states, r_max)
     g, et, er, n, r = _options_args(gamma, eps_t, eps_r, n_states, r_max)
-    value = _options_kernel(g, np.minimum((n - 1.0) * et, g), er, r)
+    k = n - 1.0 if zero_diagonal else n
+    value = _options_kernel(g, np.minimum(k * et, g), er, r)
     return _result(value, scalar, "options_sharp")
 
 

@@ -415,16 +415,20 @@ def options_tight(
     return _options_witness("options_tight", gamma, eps_t, eps_r, n, r_max)
 
 
-def _options_witness(name: str, gamma: float, eps_t: float, eps_r: float, n: int, r_max: float):
-    """The models of appendix B.3.1 with each estimated entry ``max(gamma/(n-1) - eps_t, 0)``."""
-    req = MappingProxyType(
-        {"gamma": gamma, "eps_t": eps_t, "eps_r": eps_r, "n_states": n, "r_max": r_max}
-    )
-    entry = gamma / (n - 1)
+def _options_witness(name: str, gamma: float, eps_t: float, eps_r: float, n: int, r_max: float,
+                     zero_diagonal: bool = True):
+    """The models of appendix B.3.1 with each estimated entry ``max(gamma/(n-1) - eps_t, 0)``
+    (with ``zero_diagonal=False``: every entry, the diagonal included, ``gamma/n`` and
+    ``max(gamma/n - eps_t, 0)``)."""
+    req = {"gamma": gamma, "eps_t": eps_t, "eps_r": eps_r, "n_states": n, "r_max": r_max}
+    if not zero_diagonal:
+        req["zero_diagonal"] = False
+    req = MappingProxyType(req)
+    entry = gamma / (n - 1) if zero_diagonal else gamma / n
     entry_hat = max(entry - eps_t, 0.0)
     r_hat = max(r_max - eps_r, 0.0)
     eps_t, eps_r = entry - entry_hat, r_max - r_hat  # the errors the float models really have
-    off = 1.0 - np.eye(n)
+    off = 1.0 - np.eye(n) if zero_diagonal else np.ones((n, n))
     P = (entry * off)[:, None, :]
     P_hat = (entry_hat * off)[:, None, :]
     R = np.full((n, 1), r_max)
@@ -438,7 +442,8 @@ def _options_witness(name: str, gamma: float, eps_t: float, eps_r: float, n: int
         start=0,
         requested=req,
         params=MappingProxyType(
-            {"gamma": gamma, "eps_t": eps_t, "eps_r": eps_r, "n_states": n, "r_max": r_max}
+            {"gamma": gamma, "eps_t": eps_t, "eps_r": eps_r, "n_states": n, "r_max": r_max,
+             **({} if zero_diagonal else {"zero_diagonal": False})}
         ),
     )
 
@@ -578,22 +583,28 @@ def sharp_finite(
 
 
 def options_sharp(
-    gamma: float, eps_t: float, eps_r: float, n_states: int, r_max: float = 1.0
+    gamma: float, eps_t: float, eps_r: float, n_states: int, r_max: float = 1.0, *,
+    zero_diagonal: bool = True,
 ) -> Witness:
     r"""Option models attaining :func:`simlemma.bounds.options_sharp` for every ``eps_t``.
 
     The construction of :func:`options_tight` with each estimated entry
     ``max(gamma / (n - 1) - eps_t, 0)``: when ``(n - 1) eps_t > gamma`` the estimated options
     never move (their value is their reward ``r_max - eps_r``) and the realised per-entry error
-    is ``gamma / (n - 1) < eps_t``.
+    is ``gamma / (n - 1) < eps_t``. With ``zero_diagonal=False`` (the supremum for models whose
+    diagonal may be non-zero) every entry of a true row, the diagonal included, is
+    ``gamma / n`` and the estimate's ``max(gamma / n - eps_t, 0)``.
     """
+    if not isinstance(zero_diagonal, bool | np.bool_):
+        raise TypeError(f"zero_diagonal = {zero_diagonal!r} must be True or False")
     gamma = check_scalar_gamma(gamma)
     n = check_scalar_int(n_states, "n_states", 2)
     r_max = _scalar(r_max, "r_max", 0.0, None, lo_open=True)
     eps_r = _scalar(eps_r, "eps_r", 0.0, r_max, hint=" (eps_r must lie in [0, r_max])")
     hint = " (per-entry eps_t on multi-time models lies in [0, gamma])"
     eps_t = _scalar(eps_t, "eps_t", 0.0, gamma, hint=hint)
-    return _options_witness("options_sharp", gamma, eps_t, eps_r, n, r_max)
+    return _options_witness("options_sharp", gamma, eps_t, eps_r, n, r_max,
+                            bool(zero_diagonal))
 
 
 def optimal_policy_loss_sharp(

@@ -307,7 +307,11 @@ def _coverage_text(res: LedgerResult) -> str:
 
 
 def _status(c: ClaimResult) -> str:
-    return c.status if c.ok else f"{c.status} (claimed: {c.claimed})"
+    """The status with its basis (a tested claim never reads a bare 'holds')."""
+    if not c.ok:
+        return f"{c.status} (claimed: {c.claimed})"
+    steps = f"; {c.proof_steps} proof steps" if c.basis == "proved" else ""
+    return f"{c.display_status} (basis: {c.basis}{steps})"
 
 
 def _counts(claims: Sequence[ClaimResult]) -> list[tuple[str, int]]:
@@ -770,12 +774,16 @@ def write_paper(
     out_dir: str | os.PathLike[str] = "paper",
     figures_dir: str | os.PathLike[str] = "figures",
 ) -> PaperFiles:
-    """Write ``report.md``, ``report.tex`` and ``claims.md`` into ``out_dir`` (atomically)."""
+    """Write ``report.md``, ``report.tex``, ``claims.md`` and the proof certificates
+    (``proofs/``) into ``out_dir`` (atomically)."""
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
     md = _write_atomic(out / "report.md", report_markdown(res, figures_dir, out))
     tex = _write_atomic(out / "report.tex", report_latex(res, figures_dir, out))
     claims = write_claims_md(res, out / "claims.md")
+    from proofs_check.proofs.export import export
+
+    export(res, out / "proofs")  # the certificates claims.md points to
     return PaperFiles(md, tex, claims)
 
 

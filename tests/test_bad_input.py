@@ -612,6 +612,7 @@ CHECK_WRITERS = [
     (["check", "--only", "thm-1", "--no-store", "--no-report"], "--json", "file"),
     (["check", "--only", "thm-1", "--no-store"], "--report", "file"),
     (["check", "--only", "thm-1", "--no-report"], "--store", "dir"),
+    (["check", "--only", "thm-1", "--no-store", "--no-report"], "--proofs", "dir"),
 ]
 
 

@@ -1,6 +1,10 @@
 """Claims eq-5.11 (value shaping), sec-4.2-goal (V_MAX of a goal task), sec-C.2 (adaptive
-filtering) and sec-A.1.3-argument (the printed coin-flip argument): every check passes under
-the quick profile, and each erratum's counterexample is real, recomputed here from scratch."""
+filtering), sec-A.1.3-argument (the printed coin-flip argument), and the entries of the
+"every formula as printed" pass: sec-2.1.3 (value iteration's display), sec-3.1.5-prior (the
+prior's normalisation), eq-5.2 (DOIE's bootstrap at s'), eq-6.2 (MBIE's indices), sec-C.4.9
+(reward shaping) and sec-6.2.1-optimistic (VMI's optimism, which holds under the premises).
+Every check passes under the quick profile, and each erratum's counterexample is real,
+recomputed here from scratch."""
 
 import numpy as np
 import pytest
@@ -11,7 +15,8 @@ from proofs_check.ledger import PROFILES, REGISTRY, Status, run_check
 from tabular import cfn
 from tabular import knownness as kn
 
-IDS = ["sec-A.1.3-argument", "sec-4.2-goal", "eq-5.11", "sec-C.2"]
+IDS = ["sec-A.1.3-argument", "sec-4.2-goal", "eq-5.11", "sec-C.2", "sec-2.1.3",
+       "sec-3.1.5-prior", "eq-5.2", "eq-6.2", "sec-C.4.9", "sec-6.2.1-optimistic"]
 
 
 @pytest.mark.parametrize("claim_id", [pytest.param(i, marks=pytest.mark.claim(i)) for i in IDS])
@@ -24,13 +29,19 @@ def test_every_check_passes_quick(claim_id):
 
 
 def test_statuses_and_registry_order():
-    assert REGISTRY["eq-5.11"].status is Status.FALSE
-    for i in ("sec-4.2-goal", "sec-C.2", "sec-A.1.3-argument"):
+    for i in ("eq-5.11", "sec-2.1.3", "sec-3.1.5-prior", "sec-C.4.9"):
+        assert REGISTRY[i].status is Status.FALSE
+    for i in ("sec-4.2-goal", "sec-C.2", "sec-A.1.3-argument", "eq-5.2", "eq-6.2"):
         assert REGISTRY[i].status is Status.TEXT_ERROR
+    assert REGISTRY["sec-6.2.1-optimistic"].status is Status.HOLDS
+    assert REGISTRY["sec-6.2.1-optimistic"].erratum is None
     order = list(REGISTRY)
     assert order.index("sec-A.1.3") < order.index("sec-A.1.3-argument") < order.index("sec-A.1.4")
     assert order.index("sec-4.2-goal") < order.index("eq-4.12")
     assert order.index("sec-5.1.1") < order.index("eq-5.11") < order.index("sec-C.2")
+    assert order.index("sec-C.2") < order.index("sec-C.4.9") < order.index("eq-6.1")
+    assert order.index("sec-2.1.3") < order.index("eq-2.2")
+    assert order.index("eq-3.5") < order.index("sec-3.1.5-prior") < order.index("eq-4.1")
 
 
 def _line_task(gamma, r_g, delayed):
@@ -139,3 +150,107 @@ def test_var_z1_squared_is_fourth_moment_minus_one():
     assert m4 == pytest.approx(3.0)
     assert var_x2 == pytest.approx(m4 - 1.0)
     assert cfn.var_z2(1, m4) == pytest.approx(var_x2)
+
+
+# --------------------------------------------------------------------------------------------
+# The "every formula as printed" entries
+# --------------------------------------------------------------------------------------------
+
+
+@pytest.mark.claim("sec-2.1.3")
+def test_value_iterate_is_not_the_value_of_its_greedy_policy():
+    # one state, one action, reward 1, gamma 0.9: V_1 = 1, but the policy is worth 10
+    one = tabular.MDP(np.ones((1, 1, 1)), np.ones((1, 1)), 0.9)
+    v1 = tabular.bellman_optimality_backup(one, np.zeros(1))
+    assert v1[0] == 1.0 and tabular.evaluate(one, [0])[0] == pytest.approx(10.0)
+    # a random MDP: the step is the backup along pi^{V_k}, not V^{pi^{V_{k+1}}}
+    rng = np.random.default_rng(3)
+    P, R = rng.dirichlet(np.ones(3), (3, 2)), rng.uniform(0, 1, (3, 2))
+    m = tabular.MDP(P, R, 0.9)
+    v = rng.uniform(0, 5, 3)
+    nxt = tabular.bellman_optimality_backup(m, v)
+    pi_k = tabular.greedy_policy(tabular.q_from_v(m, v))
+    along = R[np.arange(3), pi_k] + 0.9 * P[np.arange(3), pi_k] @ v
+    np.testing.assert_allclose(nxt, along, atol=1e-14)
+    pi_next = tabular.greedy_policy(tabular.q_from_v(m, nxt))
+    assert np.max(np.abs(tabular.evaluate(m, pi_next) - nxt)) > 0.1
+
+
+@pytest.mark.claim("sec-3.1.5-prior")
+def test_normalised_prior_has_squared_norm_d_and_bonus_one():
+    from tabular import rules
+
+    rng = np.random.default_rng(5)
+    raw = np.tanh(rng.normal(0, 1, (500, 4)) @ rng.normal(0, 1, (4, 20)))
+    f = (raw - raw.mean(0)) / raw.std(0)  # E_D[f_i^2] = 1 for each of the d = 20 outputs
+    assert np.mean(np.sum(f**2, axis=1)) == pytest.approx(20.0)  # printed: 1
+    assert np.mean(rules.cfn_bonus(f) ** 2) == pytest.approx(1.0)  # corrected: ||f||^2 / d
+
+
+@pytest.mark.claim("eq-5.2")
+def test_doie_target_bootstraps_from_the_next_state():
+    from tabular import rules
+
+    # current state: all known, Q = 0; next state: all known, Q = (1, 2)
+    r, gamma = 0.0, 0.9
+    q_s, q_next, known, q_max = np.zeros(2), np.array([1.0, 2.0]), np.ones(2), np.full(2, 5.0)
+    printed = r + max(gamma * rules.q_plus(q_s, known, q_max))  # Q^+(s, a'), as printed
+    y = float(rules.doie_target(r, q_next, known, q_max, gamma))
+    assert printed == 0.0 and y == pytest.approx(1.8)
+
+
+@pytest.mark.claim("eq-6.2")
+def test_mbie_backup_chooses_the_transition_for_the_values_it_backs_up():
+    from tabular.backups import mbie_backup
+    from tabular.optimistic import optimistic_transition
+
+    p, v_prev, v_new, eps, gamma = np.array([0.5, 0.5]), np.array([0.0, 10.0]), \
+        np.array([10.0, 0.0]), 1.0, 0.9
+    # corrected (the code): T_hat chosen against V_hat_{i-1} moves the mass to state 1
+    assert float(mbie_backup(0.0, p, v_prev, gamma, eps)) == pytest.approx(9.0)
+    # printed: T_hat chosen against V_hat_i, applied to V_hat_{i-1}
+    t_hat = optimistic_transition(p, v_new, eps)
+    np.testing.assert_allclose(t_hat, [1.0, 0.0], atol=1e-12)
+    assert gamma * float(t_hat @ v_prev) == pytest.approx(0.0)
+
+
+@pytest.mark.claim("sec-C.4.9")
+def test_potential_shaping_moves_the_fixed_point_not_the_policy():
+    # positions 0, 1, 2 with the goal (absorbing, reward 0) at 3; step right or stay
+    gamma, alpha, r_g = 0.9, 10.0, 1.0
+    P = np.zeros((4, 2, 4))
+    R = np.zeros((4, 2))
+    for i in range(3):
+        P[i, 0, i] = P[i, 1, i + 1] = 1.0
+    P[3, :, 3] = 1.0
+    R[2, 1] = r_g
+    phi = np.array([3.0, 2.0, 1.0, 0.0])  # |s - s_g|, as printed
+    dense = gamma * P @ phi - phi[:, None]
+    q = tabular.solve(tabular.MDP(P, R, gamma), tol=1e-12).q
+    q_sh = tabular.solve(tabular.MDP(P, R + alpha * dense, gamma), tol=1e-12).q
+    np.testing.assert_allclose(q_sh, q - alpha * phi[:, None], atol=1e-9)
+    assert np.array_equal(q_sh[:3].argmax(1), q[:3].argmax(1))
+    assert np.all(dense[:3, 1] < 0)  # a step toward the goal is penalised
+
+
+@pytest.mark.claim("sec-6.2.1-optimistic")
+def test_vmi_is_optimistic_within_the_premises_and_the_old_example_is_outside():
+    from tabular.backups import optimistic_value_iteration
+
+    def fixed(P, R, gamma, method, **kw):
+        return optimistic_value_iteration((P, R, np.ones(R.shape, bool)), gamma, method=method,
+                                          tol=1e-11, **kw).v
+
+    rng = np.random.default_rng(11)
+    gamma, r_max = 0.9, 1.0
+    P, R = rng.dirichlet(np.ones(4), (4, 2)), rng.uniform(0, r_max, (4, 2))
+    v_max = r_max / (1 - gamma)
+    v_emp = fixed(P, R, gamma, "empirical")
+    assert v_emp.max() <= v_max
+    for w in (0.0, 0.3, 1.0):
+        assert np.all(fixed(P, R, gamma, "vmi", weight=w, v_max=v_max) >= v_emp - 1e-9)
+    # the former counterexample: empirical reward 2 > r_max = (1 - gamma) V_MAX = 1
+    one = np.ones((1, 1, 1)), np.array([[2.0]])
+    assert one[1][0, 0] > (1 - gamma) * 10.0
+    assert fixed(*one, gamma, "empirical")[0] == pytest.approx(20.0)  # > V_MAX = 10
+    assert fixed(*one, gamma, "vmi", weight=0.5, v_max=10.0)[0] == pytest.approx(130 / 11)

@@ -16,6 +16,7 @@ IDS = [
     "eq-5.1", "eq-5.6", "alg-2", "eq-5.10", "sec-5.1.1",
     "eq-6.1", "eq-6.2", "sec-6.1.3", "sec-6.2.1", "eq-6.3", "eq-6.4", "eq-6.5", "sec-6.1.2",
     "sec-6.2.2", "sec-6.2.2-vmi", "eq-D.1", "eq-D.3",
+    "sec-2.1.3", "sec-3.1.5-prior", "sec-C.4.9", "sec-6.2.1-optimistic", "sec-6.1.3-vmax",
 ]
 
 
@@ -70,8 +71,21 @@ def test_printed_d3_differs_from_mbie_and_corrected_agrees():
 
 
 def test_statuses_of_errata():
-    assert REGISTRY["eq-5.1"].status is Status.FALSE
-    assert REGISTRY["sec-5.1.1"].status is Status.FALSE
-    assert REGISTRY["eq-D.3"].status is Status.FALSE
-    for i in ("eq-2.4", "sec-A.2", "eq-5.10", "sec-6.1.3"):
+    for i in ("eq-5.1", "sec-5.1.1", "eq-D.3", "sec-2.1.3", "sec-3.1.5-prior", "sec-C.4.9"):
+        assert REGISTRY[i].status is Status.FALSE
+    for i in ("eq-2.4", "sec-A.2", "eq-5.10", "sec-6.1.3", "eq-5.2", "eq-6.2"):
         assert REGISTRY[i].status is Status.TEXT_ERROR
+    assert REGISTRY["sec-6.2.1-optimistic"].status is Status.HOLDS
+
+
+@pytest.mark.claim("eq-D.3")
+def test_printed_d3_function_is_the_literal_display():
+    p, v = np.array([0.5, 0.5]), np.array([8.0, 9.0])
+    r, gamma, eps, v_max = 0.5, 0.9, 0.5, 10.0
+    # Q_D: targets 7.7 and 8.6, each with mass 1/2; eps_T = 0.5 of the mass cut below V_eps
+    assert c06_d1.printed_eq_D_2(r, p, gamma, v) == {r + gamma * 8.0: 0.5, r + gamma * 9.0: 0.5}
+    literal = r + gamma * (eps / 2 * v_max + 0.5 * (r + gamma * 9.0))
+    assert c06_d1.printed_eq_D_3(r, p, v, gamma, eps, v_max) == pytest.approx(literal)
+    corrected = eps / 2 * (r + gamma * v_max) + 0.25 * (r + gamma * 8.0) + 0.5 * (r + gamma * 9.0)
+    assert c06_d1.corrected_eq_D_3(r, p, v, gamma, eps, v_max) == pytest.approx(corrected)
+    assert float(mbie_backup(r, p, v, gamma, eps, v_max=v_max)) == pytest.approx(corrected)

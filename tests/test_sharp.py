@@ -282,3 +282,46 @@ def test_policy_loss_search_never_exceeds_the_sharp_loss():
     for gamma, eps_t, eps_r in ((0.5, 1.0, 0.4), (0.9, 0.2, 0.1)):
         r = adv.policy_loss_search(gamma, eps_t, eps_r, 2, 2, restarts=1, iters=30, seed=14)
         assert r.gap <= b.optimal_policy_loss_sharp(gamma, eps_t, eps_r) * (1 + ROUND)
+
+
+# --- options with a nonzero diagonal (appendix B.3 assumes a zero one) ---------------------
+
+
+@pytest.mark.parametrize("eps_t", [0.0, 0.05, 0.2, 0.5, 0.9])
+@pytest.mark.parametrize("n", [2, 3, 5])
+def test_options_sharp_with_a_diagonal_is_attained(eps_t, n):
+    wit = w.options_sharp(0.9, eps_t, 0.1, n, zero_diagonal=False)
+    assert np.any(np.diagonal(wit.mdp.P[:, 0, :]) > 0)
+    c = wit.check()
+    assert c.relative_error <= 1e-12 and c.eps_t <= eps_t + 1e-15
+    assert c.bound == pytest.approx(b.options_sharp(0.9, eps_t, 0.1, n, zero_diagonal=False),
+                                    rel=1e-12, abs=1e-15)
+
+
+def test_options_sharp_with_a_diagonal_uses_n_entries():
+    zero = b.options_sharp(0.9, 0.05, 0.1, 3)
+    diag = b.options_sharp(0.9, 0.05, 0.1, 3, zero_diagonal=False)
+    assert diag > zero
+    # the diagonal case counts |S| entries per row: the zero-diagonal form with |S| + 1 states
+    assert diag == pytest.approx(b.options_sharp(0.9, 0.05, 0.1, 4), rel=1e-14)
+    # and a diagonal witness exceeds the zero-diagonal supremum
+    wit = w.options_sharp(0.9, 0.05, 0.1, 3, zero_diagonal=False)
+    assert wit.check().gap > zero * (1 + 1e-3)
+
+
+def test_options_sharp_refuses_a_non_boolean_diagonal_flag():
+    with pytest.raises(TypeError, match="zero_diagonal"):
+        b.options_sharp(0.9, 0.05, 0.1, 3, zero_diagonal="no")
+    with pytest.raises(TypeError, match="zero_diagonal"):
+        w.options_sharp(0.9, 0.05, 0.1, 3, zero_diagonal=1)
+
+
+def test_compare_uses_the_diagonal_supremum():
+    from simlemma import compare
+    from tabular import OptionModel
+
+    wit = w.options_sharp(0.9, 0.05, 0.1, 3, zero_diagonal=False)
+    res = compare(wit.mdp, wit.mdp_hat)
+    sharp = {c.sharp for c in res.checks if c.premises == "uniform"}
+    assert sharp == {b.options_sharp(0.9, res.eps_t, res.eps_r, 3, zero_diagonal=False)}
+    assert isinstance(wit.mdp, OptionModel)

@@ -1,6 +1,6 @@
 r"""Speed-limited goal tasks and goal-reaching MDPs, built exactly for the ledger.
 
-Shared by :mod:`.c04_2_vmax` (Sec. 4.2, ``sec-4.2-goal``) and :mod:`.c05_doie` (Sec. 5.2.3,
+Shared by :mod:`.c04_2_vmax` (Sec. 4.2, ``sec-4.2-goal``) and :mod:`.c05_e_shaping` (Sec. 5.2.3,
 Eq. 5.11, ``eq-5.11``). Registers no claim.
 
 A *speed-limited task* is a 1-D task on the integer positions ``0 .. L-1`` with the goal region

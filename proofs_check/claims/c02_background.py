@@ -1,18 +1,136 @@
-"""Sec. 2.2.3: the Hoeffding radii of Eq. 2.2-2.3 and the simulation lemma as printed in Eq. 2.4."""
+"""Chapter 2's claims: the value-iteration display of Sec. 2.1.3, and Sec. 2.2.3's Hoeffding
+radii (Eq. 2.2-2.3) and simulation lemma as printed (Eq. 2.4).
+
+Each printed formula is written out as its own function (``printed_eq_2_2`` ...) from the
+printed symbols and evaluated against the code that implements it (``tabular.confidence``,
+``simlemma.bounds``, ``tabular.solvers``); where the printed form is wrong, the corrected form
+is written out too and the check records an input on which the two disagree.
+"""
 
 from __future__ import annotations
 
 import copy
+import math
 
 import numpy as np
 import sympy as sp
 from scipy.stats import binomtest
 
 from simlemma import bounds
+from tabular import MDP, bellman_optimality_backup
 from tabular import confidence as conf
 
 from ..blocks import row_blocks
 from ..ledger import Evidence, Profile, Status, check, claim
+from ._definitions import agreement, erratum_agreement
+
+# --------------------------------------------------------------------------------------------
+# Sec. 2.1.3: value iteration
+# --------------------------------------------------------------------------------------------
+
+claim(
+    "sec-2.1.3",
+    "Sec. 2.1.3 (the value-iteration display)",
+    "Value iteration's step V_{k+1}(s) = max_a [R(s, a) + gamma sum_s' T(s'|s, a) V_k(s')] "
+    "(tabular.bellman_optimality_backup, iterated by tabular.value_iteration) is the one-step "
+    "backup of V_k along pi^{V_k}, the policy greedy for V_k; V_k -> V*, and pi^{V_k} is an "
+    "optimal policy once k is large (the printed lim pi^{V_k} = pi*, read for an MDP whose "
+    "optimal actions do not tie). The display's second equality, V_{k+1} = V^{pi^{V_{k+1}}} "
+    "(the iterate equals the value of the policy greedy for it), is false: an iterate is a "
+    "one-step lookahead, not the value of a policy, and the two agree only at the fixed point.",
+    Status.FALSE,
+    erratum="Sec. 2.1.3, the value-iteration display: 'V_{k+1}(s) = max_a [R(s, a) + gamma "
+    "sum_s' T(s'|s, a) V_k(s')] = V^{pi^{V_{k+1}}}(s)'. The first equality is value "
+    "iteration; the second is false: from V_0 = 0 a single state with one action, reward 1 and "
+    "gamma = 0.9 has V_1 = 1, while the only policy is worth 1/(1 - gamma) = 10 (and random "
+    "MDPs give such a gap at nearly every iterate; a seeded one is recorded). Corrected: "
+    "V_{k+1}(s) = R(s, pi^{V_k}(s)) + gamma sum_s' T(s'|s, pi^{V_k}(s)) V_k(s'), the backup "
+    "of V_k along the policy greedy for V_k (superscript V_k, not V_{k+1}, and a one-step "
+    "backup, not a policy's value); V_{k+1} = V^{pi^{V_{k+1}}} holds only when V_k = V*.",
+)
+
+
+def printed_vi_display(P: np.ndarray, R: np.ndarray, gamma: float, v_k: np.ndarray):
+    r"""Sec. 2.1.3's display as printed, both sides:
+    ``V_{k+1}(s) = \max_a [R(s, a) + \gamma \sum_{s'} T(s'|s, a) V_k(s')]
+    = V^{\pi^{V_{k+1}}}(s)``, with ``\pi^V(s) = \arg\max_a [R(s, a) + \gamma \sum_{s'}
+    T(s'|s, a) V(s')]`` (ties to the lowest action). Returns ``(middle, right)``: the bracket's
+    maximum and the value of the policy greedy for it, by loops and one linear solve."""
+    S, A = R.shape
+
+    def bracket(v: np.ndarray) -> np.ndarray:
+        return np.array([[R[s, a] + gamma * sum(P[s, a, t] * v[t] for t in range(S))
+                          for a in range(A)] for s in range(S)])
+
+    middle = np.array([max(row) for row in bracket(v_k)])
+    pi = [list(row).index(max(row)) for row in bracket(middle)]  # pi^{V_{k+1}}
+    P_pi = np.array([[P[s, pi[s], t] for t in range(S)] for s in range(S)])
+    R_pi = np.array([R[s, pi[s]] for s in range(S)])
+    right = np.linalg.solve(np.eye(S) - gamma * P_pi, R_pi)  # V^pi = sum_t gamma^t P^t R
+    return middle, right
+
+
+def corrected_vi_display(P: np.ndarray, R: np.ndarray, gamma: float, v_k: np.ndarray):
+    r"""The corrected right-hand side: the backup of ``V_k`` along ``\pi^{V_k}``,
+    ``R(s, \pi^{V_k}(s)) + \gamma \sum_{s'} T(s'|s, \pi^{V_k}(s)) V_k(s')``."""
+    S, A = R.shape
+    out = np.empty(S)
+    for s in range(S):
+        vals = [R[s, a] + gamma * sum(P[s, a, t] * v_k[t] for t in range(S)) for a in range(A)]
+        a = vals.index(max(vals))
+        out[s] = R[s, a] + gamma * sum(P[s, a, t] * v_k[t] for t in range(S))
+    return out
+
+
+@check("sec-2.1.3")
+def value_iteration_display(profile: Profile) -> Evidence:
+    """Random MDPs and iterates V_k (k = 0..5 from V_0 = 0): the code's step equals the printed
+    maximum and the corrected backup along pi^{V_k}; the printed policy value differs."""
+    rng = np.random.default_rng(profile.rng_seed("sec-2.1.3", "mdps"))
+    printed, corrected, code, inputs = [], [], [], []
+    middle_err = 0.0
+    for _ in range(max(10, profile.instances // 20)):
+        S, A = int(rng.integers(1, 5)), int(rng.integers(1, 4))
+        P = rng.dirichlet(np.full(S, 0.5), (S, A))
+        R = rng.uniform(0, 1, (S, A))
+        gamma = float(rng.choice([0.5, 0.9]))
+        m = MDP(P, R, gamma)
+        v = np.zeros(S)
+        for k in range(6):
+            nxt = bellman_optimality_backup(m, v)
+            middle, right = printed_vi_display(P, R, gamma, v)
+            middle_err = max(middle_err, float(np.max(np.abs(middle - nxt))))
+            printed.append(right)
+            corrected.append(corrected_vi_display(P, R, gamma, v))
+            code.append(nxt)
+            inputs.append({"P": P, "R": R, "gamma": gamma, "k": k, "V_k": v})
+            v = nxt
+    # the one-state witness of the erratum
+    one = MDP(np.ones((1, 1, 1)), np.ones((1, 1)), 0.9)
+    v1 = float(bellman_optimality_backup(one, np.zeros(1))[0])
+    w_mid, w_right = printed_vi_display(one.P, one.R, 0.9, np.zeros(1))
+    # the limit: the greedy policy of a late iterate (here V_400, within 1e-12 of V*) is optimal
+    late = v
+    for _ in range(400):
+        late = bellman_optimality_backup(m, late)
+    _, v_pi = printed_vi_display(P, R, gamma, late)
+    limit_err = float(np.max(np.abs(v_pi - late)))
+    ev = erratum_agreement("Sec. 2.1.3 (V_{k+1} vs V^{pi^{V_{k+1}}})", printed=printed,
+                           corrected=corrected, code=code, inputs=inputs, atol=1e-12,
+                           rtol=1e-12, details={"first_equality_max_error": middle_err,
+                                    "late_greedy_value_error": limit_err})  # fmt: skip
+    ok = (ev.passed and middle_err <= 1e-12 and v1 == 1.0 and abs(w_mid[0] - 1.0) < 1e-15
+          and abs(w_right[0] - 10.0) < 1e-9 and limit_err <= 1e-9)
+    return Evidence(**{**ev.to_dict(), "passed": ok, "summary": ev.summary +
+                       f"; the first equality (the code's step = printed max) holds within "
+                       f"{middle_err:.1e}; one state, reward 1, gamma 0.9: V_1 = {v1:g} but "
+                       f"V^pi = {w_right[0]:.6g}; greedy policy of V* is worth V* within "
+                       f"{limit_err:.1e}"})  # fmt: skip
+
+
+# --------------------------------------------------------------------------------------------
+# Sec. 2.2.3: Hoeffding radii and the simulation lemma
+# --------------------------------------------------------------------------------------------
 
 #: Confidence level of the Clopper-Pearson intervals on Monte Carlo coverage.
 CI_LEVEL = 0.999
@@ -23,7 +141,9 @@ claim(
     "After n samples of every (s, a), the empirical next-state distributions satisfy "
     "||T(s, a) - T_hat(s, a)||_1 <= 2 sqrt(ln(2 |S| |A| 2^|S| / delta) / (2n)) for all (s, a) "
     "simultaneously with probability at least 1 - delta/2 (Hoeffding over the 2^|S| subsets, "
-    "union bound over pairs).",
+    "union bound over pairs). tabular.confidence.thesis_transition_radius computes the printed "
+    "radius, capped at 2 (the largest L1 distance between two distributions) where the printed "
+    "value exceeds it; so capped, it is still a valid radius.",
     Status.HOLDS,
 )
 
@@ -32,7 +152,9 @@ claim(
     "Sec. 2.2.3, Eq. 2.3",
     "With rewards in [0, R_MAX] and n samples of every (s, a), |R(s, a) - R_hat(s, a)| <= "
     "R_MAX sqrt(ln(4 |S| |A| / delta) / (2n)) for all (s, a) simultaneously with probability at "
-    "least 1 - delta/2 (Hoeffding, two-sided, union bound over pairs).",
+    "least 1 - delta/2 (Hoeffding, two-sided, union bound over pairs). "
+    "tabular.confidence.thesis_reward_radius computes the printed radius, capped at R_MAX "
+    "(the largest reward error) where the printed value exceeds it.",
     Status.HOLDS,
 )
 
@@ -43,7 +165,8 @@ claim(
     "then for every policy |Q^pi(s, a) - Q_hat^pi(s, a)| <= eps_R/(1-gamma) + "
     "eps_T/(2(1-gamma)^2). This is valid but it is Eq. 4.4 with the factor gamma on the "
     "transition term dropped: Eq. 2.4 exceeds Eq. 4.4 by eps_T/(2(1-gamma)) everywhere and is "
-    "not first-order tight, whereas Eq. 4.4 is.",
+    "not first-order tight, whereas Eq. 4.4 is. The code (simlemma.bounds.classic) implements "
+    "the corrected form, Eq. 4.4; no code implements the printed Eq. 2.4.",
     Status.TEXT_ERROR,
     erratum="Sec. 2.2.3, Eq. 2.4: printed eps_r/(1-gamma) + eps_T/(2(1-gamma)^2), with a "
     "lowercase eps_r and no gamma on the transition term. It is a valid but looser bound (by "
@@ -128,9 +251,84 @@ def reward_radius_coverage(profile: Profile) -> Evidence:
     return _coverage_evidence(rows, trials)
 
 
-def eq_2_4(gamma: float, eps_t: float, eps_r: float) -> float:
-    """Eq. 2.4 as printed (rewards in [0, 1])."""
+def printed_eq_2_2(n: int, S: int, A: int, delta: float) -> float:
+    r"""Eq. 2.2's radius as printed:
+    ``2 \sqrt{\frac{1}{2n} \ln \frac{2 |S| |A| 2^{|S|}}{\delta}}`` (``2^{|S|}`` formed
+    exactly as an integer)."""
+    return 2.0 * math.sqrt(1.0 / (2 * n) * math.log(2 * S * A * 2**S / delta))
+
+
+def printed_eq_2_3(n: int, S: int, A: int, delta: float, r_max: float) -> float:
+    r"""Eq. 2.3's radius as printed: ``R_{MAX} \sqrt{\frac{1}{2n} \ln \frac{4|S||A|}{\delta}}``."""
+    return r_max * math.sqrt(1.0 / (2 * n) * math.log(4 * S * A / delta))
+
+
+def _radius_inputs(profile: Profile, claim_id: str):
+    rng = np.random.default_rng(profile.rng_seed(claim_id, "printed"))
+    N = profile.instances
+    n = rng.integers(1, 10_000, N)
+    n[: N // 5] = rng.integers(1, 4, N // 5)  # small counts: the printed radius exceeds the cap
+    S, A = rng.integers(1, 40, N), rng.integers(1, 10, N)
+    delta = rng.uniform(1e-6, 1.0, N)
+    return rng, N, n, S, A, delta
+
+
+@check("eq-2.2")
+def transition_radius_is_printed_eq_2_2(profile: Profile) -> Evidence:
+    _, N, n, S, A, delta = _radius_inputs(profile, "eq-2.2")
+    printed = [printed_eq_2_2(int(n[i]), int(S[i]), int(A[i]), float(delta[i])) for i in range(N)]
+    code = [float(conf.thesis_transition_radius(int(n[i]), int(S[i]), int(A[i]),
+                                                float(delta[i]))) for i in range(N)]
+    capped = int(sum(p > 2.0 for p in printed))
+    return agreement("Eq. 2.2", np.array(code), np.minimum(printed, 2.0), instances=N,
+                     atol=1e-13, rtol=1e-13, reading=f"capped at 2, the largest L1 distance: "
+                     f"{capped} of {N} printed radii exceed it", details={"capped": capped})
+
+
+@check("eq-2.3")
+def reward_radius_is_printed_eq_2_3(profile: Profile) -> Evidence:
+    rng, N, n, S, A, delta = _radius_inputs(profile, "eq-2.3")
+    r_max = rng.uniform(0.1, 5.0, N)
+    printed = [printed_eq_2_3(int(n[i]), int(S[i]), int(A[i]), float(delta[i]), float(r_max[i]))
+               for i in range(N)]
+    code = [float(conf.thesis_reward_radius(int(n[i]), int(S[i]), int(A[i]), float(delta[i]),
+                                            float(r_max[i]))) for i in range(N)]
+    capped = int(sum(p > r for p, r in zip(printed, r_max, strict=True)))
+    return agreement("Eq. 2.3", np.array(code), np.minimum(printed, r_max), instances=N,
+                     atol=1e-13, rtol=1e-13, reading=f"capped at R_MAX, the largest reward "
+                     f"error: {capped} of {N} printed radii exceed it", details={"capped": capped})
+
+
+def printed_eq_2_4(gamma: float, eps_t: float, eps_r: float) -> float:
+    r"""Eq. 2.4 as printed (rewards in [0, 1]):
+    ``\frac{\epsilon_r}{1-\gamma} + \frac{\epsilon_T}{2(1-\gamma)^2}``."""
     return eps_r / (1 - gamma) + eps_t / (2 * (1 - gamma) ** 2)
+
+
+def corrected_eq_2_4(gamma: float, eps_t: float, eps_r: float) -> float:
+    r"""Eq. 2.4 corrected to the simulation lemma it cites (Eq. 4.4, R_MAX = 1):
+    ``\frac{\epsilon_R}{1-\gamma} + \frac{\gamma \epsilon_T}{2(1-\gamma)^2}``."""
+    return eps_r / (1 - gamma) + gamma * eps_t / (2 * (1 - gamma) ** 2)
+
+
+#: The former name of :func:`printed_eq_2_4`.
+eq_2_4 = printed_eq_2_4
+
+
+@check("eq-2.4")
+def classic_code_is_corrected_eq_2_4(profile: Profile) -> Evidence:
+    """simlemma.bounds.classic against the printed and the corrected Eq. 2.4."""
+    rng = np.random.default_rng(profile.rng_seed("eq-2.4", "printed"))
+    N = profile.instances
+    gamma, eps_t = rng.uniform(0, 0.99, N), rng.uniform(0, 2, N)
+    eps_r = rng.uniform(0, 1, N)
+    printed = [printed_eq_2_4(*x) for x in zip(gamma, eps_t, eps_r, strict=True)]
+    corrected = [corrected_eq_2_4(*x) for x in zip(gamma, eps_t, eps_r, strict=True)]
+    code = [float(bounds.classic(*x)) for x in zip(gamma, eps_t, eps_r, strict=True)]
+    inputs = [{"gamma": g, "eps_t": t, "eps_r": r} for g, t, r in zip(gamma, eps_t, eps_r,
+                                                                       strict=True)]
+    return erratum_agreement("Eq. 2.4", printed=printed, corrected=corrected, code=code,
+                             inputs=inputs, atol=1e-12, rtol=1e-12)
 
 
 @check("eq-2.4")

@@ -1,9 +1,12 @@
 """Chapter 2's numbered definitions: the Q-learning update (Eq. 2.1), the bootstrapped target
 (Eq. 2.5), the semi-gradient step (Eq. 2.6) and the bonus-based target (Eq. 2.7).
 
-Each entry has the status *definition*: its checks compute the printed formula directly on
-seeded inputs and compare it with the function that implements it (``tabular.rules``), and
-read the modules said to use that function.
+Each entry has the status *definition*: its check evaluates the formula as printed
+(``printed_eq_2_*``, written from the printed symbols, one transition at a time) on seeded
+inputs and compares it with the function that implements it (``tabular.rules``), and reads the
+modules said to use that function. Where the printed symbols leave something open (Eq. 2.1's
+unindexed ``Q``, Eq. 2.6's ``(s, a)`` and missing step size) the statement says which reading
+is taken and why.
 """
 
 from __future__ import annotations
@@ -18,34 +21,36 @@ from ._definitions import agreement, callers_missing
 claim(
     "eq-2.1",
     "Sec. 2.1.4, Eq. 2.1",
-    "Definition, Q-learning's update: Q_{k+1}(s_k, a_k) = (1 - alpha) Q_k(s_k, a_k) + "
-    "alpha (R(s_k, a_k) + gamma max_a' Q_k(s_{k+1}, a')) (the printed right-hand side writes "
-    "Q for Q_k). Implemented by tabular.rules.q_learning_update (as Q + alpha (y - Q), the same "
-    "value) with the target of tabular.rules.td_target; used by tabular.agents (the Q-learning "
-    "agent).",
+    "Definition, Q-learning's update, as printed: Q_{k+1}(s_k, a_k) = (1 - alpha) Q_k(s_k, a_k) "
+    "+ alpha (R(s_k, a_k) + gamma max_a' Q(s_{k+1}, a')). The printed max has an unindexed Q; "
+    "we read it as Q_k, the only table that exists when step k is taken (Q_{k+1} is the one "
+    "being defined, and Q* is unknown to the learner). Implemented by "
+    "tabular.rules.q_learning_update (as Q + alpha (y - Q), the same value) with the target of "
+    "tabular.rules.td_target; used by tabular.agents (the Q-learning agent). Code = printed "
+    "formula under that reading.",
     Status.DEFINITION,
 )
 
 claim(
     "eq-2.5",
     "Sec. 2.3.1, Eq. 2.5",
-    "Definition, the bootstrapped (DQN) target: y_t = r_t + gamma max_a' Q_theta(s_{t+1}, a'). "
-    "Implemented by tabular.rules.td_target(r, v_next, gamma) with v_next = max_a' Q(s', a'); "
-    "used by deep.targets (the 'plain' rule), tabular.agents, tabular.iteration and "
-    "tabular.backups.",
+    "Definition, the bootstrapped (DQN) target, as printed: y_t = r_t + gamma max_a' "
+    "Q_theta(s_{t+1}, a'). Implemented by tabular.rules.td_target(r, v_next, gamma) with "
+    "v_next = max_a' Q(s', a'); used by deep.targets (the 'plain' rule), tabular.agents, "
+    "tabular.iteration and tabular.backups. Code = printed formula.",
     Status.DEFINITION,
 )
 
 claim(
     "eq-2.6",
     "Sec. 2.3.1, Eq. 2.6",
-    "Definition, the semi-gradient step: theta <- theta + (y_t - Q_theta(s_t, a_t)) "
-    "grad_theta Q_theta(s_t, a_t), the target y_t held fixed; this is gradient descent on "
-    "(y_t - Q_theta(s_t, a_t))^2 / 2. As printed it has no step size (it is 1; a learning rate "
-    "alpha multiplies the increment in practice) and writes the gradient at (s, a) for "
-    "(s_t, a_t). With a one-hot (tabular) Q_theta and step size alpha it is Q-learning's "
-    "update, Eq. 2.1. Implemented by deep.dqn's training step, which computes the target "
-    "without gradients "
+    "Definition, the semi-gradient step, as printed: theta <- theta + (y_t - Q_theta(s_t, a_t)) "
+    "grad_theta Q_theta(s, a), the target y_t held fixed. Two readings, both forced by the "
+    "symbols: the gradient's (s, a) is the transition's (s_t, a_t) (no other pair is in scope), "
+    "and the step size is the printed 1 (a learning rate alpha multiplies the increment in "
+    "practice). So read, it is gradient descent on (y_t - Q_theta(s_t, a_t))^2 / 2, and with a "
+    "one-hot (tabular) Q_theta and step size alpha it is Q-learning's update, Eq. 2.1. "
+    "Implemented by deep.dqn's training step, which computes the target without gradients "
     "(deep.targets, under torch.no_grad) and descends the squared or Huber TD error with Adam; "
     "the Huber (smooth L1, beta 1) loss has the same gradient for |y - Q| <= 1 and clips it to "
     "sign(y - Q) grad Q beyond.",
@@ -55,9 +60,10 @@ claim(
 claim(
     "eq-2.7",
     "Sec. 2.3.5, Eq. 2.7",
-    "Definition, the bonus-based exploration target: y_t = r_t + B(s_t, a_t) + gamma "
-    "max_a' Q_theta(s_{t+1}, a'). Implemented by tabular.rules.bbe_target(r, v_next, bonus, "
-    "gamma); used by deep.targets (the 'bbe' rule, bonus kappa B(s, a) of Sec. 6.2.2).",
+    "Definition, the bonus-based exploration target, as printed: y_t = r_t + B(s_t, a_t) + "
+    "gamma max_a' Q_theta(s_{t+1}, a'). Implemented by tabular.rules.bbe_target(r, v_next, "
+    "bonus, gamma); used by deep.targets (the 'bbe' rule, bonus kappa B(s, a) of Sec. 6.2.2). "
+    "Code = printed formula.",
     Status.DEFINITION,
 )
 
@@ -77,14 +83,41 @@ def _max_loop(q_next: np.ndarray) -> np.ndarray:
     return np.array([max(float(x) for x in row) for row in q_next])
 
 
+def printed_eq_2_1(q_k: float, alpha: float, r: float, gamma: float, q_k_next) -> float:
+    r"""Eq. 2.1 as printed, one transition:
+    ``Q_{k+1}(s_k, a_k) = (1 - \alpha) Q_k(s_k, a_k) + \alpha (R(s_k, a_k)
+    + \gamma \max_{a'} Q(s_{k+1}, a'))``, the unindexed ``Q`` read as ``Q_k``
+    (``q_k_next`` is the row ``Q_k(s_{k+1}, .)``)."""
+    return (1 - alpha) * q_k + alpha * (r + gamma * max(float(x) for x in q_k_next))
+
+
+def printed_eq_2_5(r_t: float, gamma: float, q_next) -> float:
+    r"""Eq. 2.5 as printed: ``y_t = r_t + \gamma \max_{a'} Q_\theta(s_{t+1}, a')``
+    (``q_next`` is the row ``Q_theta(s_{t+1}, .)``)."""
+    return r_t + gamma * max(float(x) for x in q_next)
+
+
+def printed_eq_2_6(theta: np.ndarray, y_t: float, q_st_at: float, grad: np.ndarray) -> np.ndarray:
+    r"""Eq. 2.6 as printed:
+    ``\theta \leftarrow \theta + (y_t - Q_\theta(s_t, a_t)) \nabla_\theta Q_\theta(s, a)``,
+    with the gradient taken at ``(s_t, a_t)`` and the printed step size 1."""
+    return np.array([theta[j] + (y_t - q_st_at) * grad[j] for j in range(len(theta))])
+
+
+def printed_eq_2_7(r_t: float, bonus: float, gamma: float, q_next) -> float:
+    r"""Eq. 2.7 as printed: ``y_t = r_t + \mathcal B(s_t, a_t) + \gamma \max_{a'}
+    Q_\theta(s_{t+1}, a')``."""
+    return r_t + bonus + gamma * max(float(x) for x in q_next)
+
+
 @check("eq-2.1")
 def q_learning_update_is_eq_2_1(profile: Profile) -> Evidence:
     rng, N, r, q_next, gamma = _transitions(profile, "eq-2.1")
     q = rng.normal(0, 3, N)
     alpha = rng.uniform(0, 1, N)
     impl = rules.q_learning_update(q, rules.td_target(r, q_next.max(-1), gamma), alpha)
-    rows = zip(q, alpha, r, gamma, _max_loop(q_next), strict=True)
-    direct = np.array([(1 - a) * qk + a * (rk + g * m) for qk, a, rk, g, m in rows])
+    direct = np.array([printed_eq_2_1(q[i], alpha[i], r[i], gamma[i], q_next[i])
+                       for i in range(N)])
     return agreement(
         "Eq. 2.1", impl, direct, instances=N, atol=1e-12, rtol=1e-12,
         uses=[("q_learning_update", ["tabular/agents.py"]),
@@ -96,7 +129,7 @@ def q_learning_update_is_eq_2_1(profile: Profile) -> Evidence:
 def td_target_is_eq_2_5(profile: Profile) -> Evidence:
     _, N, r, q_next, gamma = _transitions(profile, "eq-2.5")
     impl = rules.td_target(r, q_next.max(-1), gamma)
-    direct = np.array([rk + g * m for rk, g, m in zip(r, gamma, _max_loop(q_next), strict=True)])
+    direct = np.array([printed_eq_2_5(r[i], gamma[i], q_next[i]) for i in range(N)])
     return agreement(
         "Eq. 2.5", impl, direct, instances=N,
         uses=[("td_target", ["deep/targets.py", "tabular/agents.py", "tabular/iteration.py",
@@ -112,15 +145,16 @@ def _huber(delta: np.ndarray) -> np.ndarray:
 
 @check("eq-2.6")
 def semi_gradient_step_is_eq_2_6(profile: Profile) -> Evidence:
-    """Linear Q_theta(s, a) = theta . phi(s, a): Eq. 2.6's increment against the numerical
-    gradient of the squared and Huber losses (y fixed), and the one-hot case against Eq. 2.1."""
+    """Linear Q_theta(s, a) = theta . phi(s, a): the printed step against a step down the
+    numerical gradient of the squared and Huber losses (y fixed), and the one-hot case against
+    Eq. 2.1."""
     rng = np.random.default_rng(profile.rng_seed("eq-2.6", "inputs"))
     N, k, h = max(20, profile.instances // 4), 6, 1e-6
     worst_sq = worst_hub = 0.0
     for _ in range(N):
         theta, phi = rng.normal(0, 1, k), rng.normal(0, 1, k)
         y = float(theta @ phi + rng.normal(0, 2))
-        step = (y - theta @ phi) * phi  # Eq. 2.6's increment, step size 1
+        printed = printed_eq_2_6(theta, y, float(theta @ phi), phi)  # grad of theta . phi
         grad_sq, grad_hub = np.empty(k), np.empty(k)
         for j in range(k):
             e = np.zeros(k)
@@ -130,7 +164,7 @@ def semi_gradient_step_is_eq_2_6(profile: Profile) -> Evidence:
             grad_hub[j] = (_huber(np.array(hi)) - _huber(np.array(lo))) / (2 * h)
         delta = y - theta @ phi
         hub_step = np.clip(delta, -1.0, 1.0) * phi  # Huber's descent direction
-        worst_sq = max(worst_sq, float(np.max(np.abs(-grad_sq - step))))
+        worst_sq = max(worst_sq, float(np.max(np.abs((theta - grad_sq) - printed))))
         worst_hub = max(worst_hub, float(np.max(np.abs(-grad_hub - hub_step))))
     # one-hot features (a table): theta + alpha (y - Q) e_{sa} is Eq. 2.1 at (s, a)
     S, A = 5, 3
@@ -150,7 +184,8 @@ def semi_gradient_step_is_eq_2_6(profile: Profile) -> Evidence:
     return Evidence(
         kind="property",
         passed=passed,
-        summary=f"on {N} seeded linear Q_theta, Eq. 2.6's increment = -grad of (y - Q)^2/2 "
+        summary=f"on {N} seeded linear Q_theta, code = printed formula (read with the gradient "
+        f"at (s_t, a_t), step size 1): the descent step on (y - Q)^2/2 = the printed Eq. 2.6 "
         f"(max |difference| {worst_sq:.1e}), Huber's = clip(y - Q, -1, 1) grad Q "
         f"({worst_hub:.1e}); one-hot Q_theta with step alpha gives Eq. 2.1 "
         f"({table_err:.1e}); deep.dqn calls backward, deep.targets computes y under no_grad",
@@ -165,8 +200,7 @@ def bbe_target_is_eq_2_7(profile: Profile) -> Evidence:
     rng, N, r, q_next, gamma = _transitions(profile, "eq-2.7")
     bonus = rng.exponential(1.0, N)
     impl = rules.bbe_target(r, q_next.max(-1), bonus, gamma)
-    direct = np.array([rk + b + g * m
-                       for rk, b, g, m in zip(r, bonus, gamma, _max_loop(q_next), strict=True)])
+    direct = np.array([printed_eq_2_7(r[i], bonus[i], gamma[i], q_next[i]) for i in range(N)])
     return agreement(
         "Eq. 2.7", impl, direct, instances=N, uses=[("bbe_target", ["deep/targets.py"])]
     )

@@ -1,8 +1,13 @@
-"""Chapter 3 (Sec. 3.1) and appendix A.1-A.2: the Coin Flip Network estimator of inverse counts."""
+"""Chapter 3 (Sec. 3.1.1-3.1.2) and appendix A.1: the coin-flip estimator of inverse counts,
+its mean (Eq. 3.2) and its variance (Eq. A.1). Sec. 3.1.3 and appendix A.2 (the network's
+least-squares solution) are in :mod:`.c03_cfn_linear`."""
 
 from __future__ import annotations
 
+from fractions import Fraction
 from functools import lru_cache
+from itertools import product
+from math import comb
 
 import numpy as np
 import sympy as sp
@@ -11,6 +16,7 @@ from tabular import cfn
 
 from ..blocks import reduce_rows
 from ..ledger import Evidence, Profile, Status, check, claim
+from ._definitions import agreement
 
 #: Half-width of the Monte Carlo intervals, in standard errors (two-sided level ~ 1 - 6e-5).
 Z = 4.0
@@ -21,7 +27,9 @@ claim(
     "Sec. 3.1.1, Eq. 3.2; appendix A.1.1",
     "If x_1..x_n are i.i.d. with mean 0 and variance 1 (the fair coin over {-1, 1} is one such "
     "law), the mean z_n = (x_1 + ... + x_n)/n has E[z_n^2] = 1/n, so z_n^2 is an unbiased "
-    "estimator of the inverse count 1/n.",
+    "estimator of the inverse count 1/n. For the coin, Eq. 3.2's middle form "
+    "sum_i Pr(z_n = i) i^2 is exactly the mean of tabular.cfn.inverse_count_estimate over all "
+    "2^n coin sequences (code = printed formula).",
     Status.HOLDS,
 )
 
@@ -37,7 +45,9 @@ claim(
 claim(
     "eq-A.1",
     "Appendix A.1.2, Eq. A.1",
-    "For i.i.d. x_i with mean 0 and variance 1, Var[z_n^2] = E[X^4]/n^3 + 2/n^2 - 3/n^3.",
+    "For i.i.d. x_i with mean 0 and variance 1, Var[z_n^2] = E[X^4]/n^3 + 2/n^2 - 3/n^3 (both "
+    "printed lines of the display, the first being E[X^4]/n^3 + 3/n^2 - 3/n^3 - 1/n^2). "
+    "tabular.cfn.var_z2(n, m4) computes it (code = printed formula).",
     Status.HOLDS,
 )
 
@@ -68,7 +78,8 @@ claim(
     "Corrected: for any zero-mean unit-variance X, Eq. A.1 at n = 1 gives Var[z_1^2] = "
     "Var[X^2] = E[X^4] - 1 >= 0, so E[X^4] >= 1 = E[C^4], with equality only when X^2 = 1 "
     "almost surely (the fair coin); since Var[z_n^2] increases in E[X^4] (slope 1/n^3), the "
-    "coin gives the least variance for every n.",
+    "coin gives the least variance for every n. (Sec. 3.1.1 also says this fact is proved in "
+    "'Appendix A.1.2'; A.1.2 derives Eq. A.1 and the proof is A.1.3.)",
 )
 
 
@@ -80,36 +91,6 @@ claim(
     "unbiased for d/n (Sec. 3.1.2, Fig. 3.1).",
     Status.HOLDS,
 )
-
-claim(
-    "sec-3.1.3",
-    "Sec. 3.1.3, Eq. 3.3-3.4",
-    "With one free output per unique state (an unrestricted f), the minimiser of Eq. 3.3 maps a "
-    "state of count n to the mean of its n coin-flip vectors, and E[||f*(s)||^2 / d] = 1/n; the "
-    "bonus of Eq. 3.4 is the square root of an unbiased estimate of 1/n (by Jensen it is biased "
-    "low for 1/sqrt(n), hence the thesis's 'approximately').",
-    Status.HOLDS,
-)
-
-claim(
-    "sec-A.2",
-    "Appendix A.2 (linear CFN); Sec. 3.1.4",
-    "For a linear CFN f(s) = s . phi fitted by (minimum-norm) least squares to i.i.d. "
-    "unit-variance labels c on a full-column-rank state matrix S (n x p), "
-    "E[(s . phi)^2] = s (S^T S)^{-1} s^T = p (Lambda^T Lambda)^{-1} p^T with p = s V. For "
-    "one-hot states, phi_j is the mean of the labels of the occurrences of state j and "
-    "E[(s . phi)^2] = 1/n(s): the linear CFN recovers tabular inverse counts.",
-    Status.TEXT_ERROR,
-    erratum="Appendix A.2, the display deriving E[1/N(s)]: (i) its first line reads "
-    "E[||f_phi(S)||]^2 (the square of the mean norm, on the matrix S) where E[(f_phi(s))^2] "
-    "(the mean of the square, at the query s) is meant; the two differ, e.g. a one-hot state "
-    "visited twice has E[|f|]^2 = 1/4 but E[f^2] = 1/2 = 1/n(s). (ii) Its third line places "
-    "Lambda^{-T} before U^T c and Lambda^{-1} after U^T, which is not even conformable when "
-    "n != p (Lambda^{-1} is p x n); corrected: E[(s phi)^2] = p Lambda^{-1} U^T E[c c^T] U "
-    "Lambda^{-T} p^T = p (Lambda^T Lambda)^{-1} p^T. The conclusion (one-hot states give "
-    "1/n(s)) holds.",
-)
-
 
 def _moments_of_sum_fourth(n: int, m3: sp.Symbol, m4: sp.Symbol) -> sp.Expr:
     """E[(x_1 + ... + x_n)^4] by expanding and replacing each x_i^k by its moment."""
@@ -181,6 +162,33 @@ def second_moment_monte_carlo(profile: Profile) -> Evidence:
     )
 
 
+def printed_eq_3_2(n: int) -> Fraction:
+    r"""Eq. 3.2's middle form as printed, for the fair coin:
+    ``\sum_i \Pr(z_n = i) \cdot i^2`` over the values ``i = (2k - n)/n`` of ``z_n``
+    (``k`` heads, probability ``C(n, k) / 2^n``), in exact rationals."""
+    return sum((Fraction(comb(n, k), 2**n) * Fraction(2 * k - n, n) ** 2 for k in range(n + 1)),
+               Fraction(0))
+
+
+@check("sec-3.1.1")
+def second_moment_is_printed_eq_3_2(profile: Profile) -> Evidence:
+    """The printed sum, exactly, against the exact mean of the code's estimator over every coin
+    sequence (n = 1..12), and against 1/n."""
+    ns = range(1, 13)
+    printed = [printed_eq_3_2(n) for n in ns]
+    code = []
+    for n in ns:
+        seqs = np.array(list(product((-1.0, 1.0), repeat=n)))[:, :, None]  # (2^n, n, d = 1)
+        code.append(float(cfn.inverse_count_estimate(seqs).mean()))
+    exact = all(p == Fraction(1, n) for p, n in zip(printed, ns, strict=True))
+    ev = agreement("Eq. 3.2 (sum_i Pr(z_n = i) i^2)", np.array(code),
+                   np.array([float(p) for p in printed]), instances=len(ns), atol=1e-15,
+                   rtol=1e-14)  # fmt: skip
+    return Evidence(**{**ev.to_dict(), "passed": ev.passed and exact,
+                       "summary": ev.summary + f"; the printed sum is exactly 1/n for n = 1..12: "
+                       f"{exact}"})
+
+
 @check("sec-A.1.2")
 def fourth_moment_symbolic(profile: Profile) -> Evidence:
     m3, m4, n = sp.symbols("m3 m4 n")
@@ -215,6 +223,28 @@ def variance_formula_symbolic(profile: Profile) -> Evidence:
         "(general n from the pattern count, and by full expansion for n = 1..5)",
         residual=str(residual),
     )
+
+
+def printed_eq_A_1(n: float, m4: float) -> tuple[float, float]:
+    r"""Eq. A.1's two printed lines: ``\frac{1}{n^3}\mathbb E[\mathcal X^4] + \frac{3}{n^2}
+    - \frac{3}{n^3} - \frac{1}{n^2}`` and ``\frac{1}{n^3}\mathbb E[\mathcal X^4]
+    + \frac{2}{n^2} - \frac{3}{n^3}``."""
+    return (1 / n**3 * m4 + 3 / n**2 - 3 / n**3 - 1 / n**2, 1 / n**3 * m4 + 2 / n**2 - 3 / n**3)
+
+
+@check("eq-A.1")
+def var_z2_is_printed_eq_A_1(profile: Profile) -> Evidence:
+    rng = np.random.default_rng(profile.rng_seed("eq-A.1", "printed"))
+    N = profile.instances
+    n = rng.integers(1, 200, N).astype(float)
+    m4 = rng.uniform(1.0, 20.0, N)
+    lines = [printed_eq_A_1(n[i], m4[i]) for i in range(N)]
+    line_gap = max(abs(a - b) for a, b in lines)
+    ev = agreement("Eq. A.1", np.asarray(cfn.var_z2(n, m4)), np.array([b for _, b in lines]),
+                   instances=N, atol=1e-15, rtol=1e-12)
+    return Evidence(**{**ev.to_dict(), "passed": ev.passed and line_gap <= 1e-12,
+                       "summary": ev.summary + f"; the two printed lines agree within "
+                       f"{line_gap:.1e}"})
 
 
 @check("eq-A.1")
@@ -383,108 +413,4 @@ def d_coin_averaging(profile: Profile) -> Evidence:
         worst_ratio=max(dev) / Z,
         residual=str(residual),
         details={"rows": rows},
-    )
-
-
-def _one_hot_dataset(rng: np.random.Generator, p: int, d: int):
-    counts = rng.integers(1, 12, size=p)
-    idx = rng.permutation(np.repeat(np.arange(p), counts))
-    S = np.eye(p)[idx]
-    C = rng.choice([-1.0, 1.0], size=(len(idx), d))
-    return counts, idx, S, C
-
-
-@check("sec-3.1.3")
-def tabular_minimiser_is_mean(profile: Profile) -> Evidence:
-    rng = np.random.default_rng(profile.rng_seed("sec-3.1.3", "mean"))
-    worst = 0.0
-    for _ in range(profile.instances // 4):
-        counts, idx, S, C = _one_hot_dataset(rng, int(rng.integers(1, 8)), int(rng.integers(1, 9)))
-        f = cfn.linear_cfn(S, C)  # one free output vector per state: an unrestricted f
-        means = np.stack([C[idx == j].mean(0) for j in range(len(counts))])
-        worst = max(worst, float(np.abs(f - means).max()))
-    # E[||f*||^2 / d] = 1/n and the Jensen bias of the bonus of Eq. 3.4
-    N = max(2000, profile.samples)
-    coin, _ = cfn.ZERO_MEAN_UNIT_VARIANCE["coin flip"]
-    rows, dev = [], []
-    for n, d in ((1, 1), (3, 8), (10, 32)):
-        est = reduce_rows(coin, rng, (N, n, d), cfn.inverse_count_estimate)
-        dev.append(abs(est.mean() - 1 / n) / max(est.std() / np.sqrt(N), 1e-300))
-        rows.append({"n": n, "d": d, "mean_estimate": float(est.mean()),
-                     "mean_bonus": float(np.sqrt(est).mean()), "one_over_sqrt_n": n**-0.5})
-    jensen = all(r["mean_bonus"] <= r["one_over_sqrt_n"] + 1e-12 for r in rows)
-    return Evidence(
-        kind="property",
-        passed=worst <= 1e-12 and max(dev) <= Z and jensen,
-        summary=f"least-squares outputs equal the per-state label means (max error "
-        f"{worst:.1e}); E[||f*||^2/d] within {max(dev):.2f} s.e. of 1/n; E[bonus] <= 1/sqrt(n)",
-        instances=profile.instances // 4 + 3 * N,
-        details={"rows": rows},
-    )
-
-
-@check("sec-A.2")
-def linear_cfn_one_hot_recovers_counts(profile: Profile) -> Evidence:
-    rng = np.random.default_rng(profile.rng_seed("sec-A.2", "onehot"))
-    worst_mean = worst_inv = 0.0
-    for _ in range(profile.instances // 4):
-        counts, idx, S, C = _one_hot_dataset(rng, int(rng.integers(1, 10)), 1)
-        phi = cfn.linear_cfn(S, C[:, 0])
-        means = np.array([C[idx == j, 0].mean() for j in range(len(counts))])
-        worst_mean = max(worst_mean, float(np.abs(np.eye(len(counts)) @ phi - means).max()))
-        e2 = cfn.linear_cfn_expected_square(S, np.eye(len(counts)))
-        worst_inv = max(worst_inv, float(np.abs(e2 - 1 / counts).max()))
-    # Monte Carlo of the squared prediction over fresh coin flips on one fixed dataset
-    counts, idx, S, _ = _one_hot_dataset(rng, 4, 1)
-    N = max(500, profile.samples // 4)
-    C = rng.choice([-1.0, 1.0], size=(len(idx), N))
-    pred2 = (cfn.linear_cfn(S, C)) ** 2  # (p, N)
-    se = pred2.std(1) / np.sqrt(N)
-    dev = float(np.max(np.abs(pred2.mean(1) - 1 / counts) / np.maximum(se, 1e-300)))
-    passed = worst_mean <= 1e-12 and worst_inv <= 1e-12 and dev <= Z
-    return Evidence(
-        kind="property",
-        passed=passed,
-        summary=f"one-hot: phi_j = mean label of state j (max error {worst_mean:.1e}); "
-        f"s (S^T S)^-1 s^T = 1/n(s) (max error {worst_inv:.1e}); Monte Carlo E[(s phi)^2] within "
-        f"{dev:.2f} s.e. of 1/n(s)",
-        instances=profile.instances // 4,
-        details={"counts": counts.tolist(), "mc_mean_square": pred2.mean(1).tolist()},
-    )
-
-
-@check("sec-A.2")
-def linear_cfn_printed_derivation(profile: Profile) -> Evidence:
-    """General full-rank S: the SVD form; the printed transposes; E[|f|]^2 vs E[f^2]."""
-    rng = np.random.default_rng(profile.rng_seed("sec-A.2", "svd"))
-    worst = 0.0
-    for _ in range(profile.instances // 4):
-        n_rows, p = int(rng.integers(4, 12)), int(rng.integers(1, 4))
-        S = rng.standard_normal((n_rows, p))
-        s = rng.standard_normal(p)
-        U, lam, Vt = np.linalg.svd(S)
-        L_inv = np.zeros((p, n_rows))
-        L_inv[np.arange(p), np.arange(p)] = 1 / lam  # the p x n pseudo-inverse of Lambda
-        coef = s @ Vt.T  # p = s V
-        corrected = coef @ L_inv @ U.T @ U @ L_inv.T @ coef
-        worst = max(worst, abs(corrected - cfn.linear_cfn_expected_square(S, s))
-                    / cfn.linear_cfn_expected_square(S, s))
-    # the printed order Lambda^{-T} U^T ... U Lambda^{-1} is not conformable when n != p
-    try:
-        coef @ L_inv.T @ U.T @ U @ L_inv @ coef
-        conformable = True
-    except ValueError:
-        conformable = False
-    # E[|f|]^2 vs E[f^2] for a one-hot state visited twice (f = mean of two coin flips)
-    vals = np.array([-1.0, 0.0, 0.0, 1.0])  # the four equally likely means
-    mean_abs_sq, mean_sq = float(np.abs(vals).mean() ** 2), float((vals**2).mean())
-    passed = worst <= 1e-9 and not conformable and mean_abs_sq == 0.25 and mean_sq == 0.5
-    return Evidence(
-        kind="proof-step",
-        passed=passed,
-        summary=f"p Lambda^-1 U^T U Lambda^-T p^T = s (S^T S)^-1 s^T (max rel. error {worst:.1e}); "
-        f"the printed order is non-conformable for n != p; one-hot n = 2: E[|f|]^2 = "
-        f"{mean_abs_sq} != E[f^2] = {mean_sq} = 1/n",
-        instances=profile.instances // 4,
-        counterexample={"n_visits": 2, "E_abs_f_squared": mean_abs_sq, "E_f_squared": mean_sq},
     )

@@ -1,6 +1,10 @@
 """Sec. 4.1's setting: the policy-conditioned chain (Eq. 4.1), the premises of the simulation
 lemma (Eq. 4.2-4.3, status *definition*, see :mod:`._definitions`) and the Bellman equation
-(Eq. 4.5, an identity: status *holds*)."""
+(Eq. 4.5, an identity: status *holds*).
+
+Each printed formula is its own function (``printed_eq_4_1`` ...), written with loops from the
+printed symbols and evaluated against the code (``tabular.policy_chain``,
+``simlemma.premises``, ``tabular.evaluate``)."""
 
 from __future__ import annotations
 
@@ -18,7 +22,7 @@ claim(
     "Definition, the chain and reward vector of a policy: P^pi_{s,s'} = sum_a T(s'|s, a) "
     "pi(a|s) and R^pi_s = sum_a R(s, a) pi(a|s). Implemented by tabular.policy_chain (its "
     "helper _chain, an einsum); used by tabular.solvers (evaluate, value_gap, "
-    "state_distributions and the finite-horizon solvers).",
+    "state_distributions and the finite-horizon solvers). Code = printed formula.",
     Status.DEFINITION,
 )
 
@@ -30,7 +34,9 @@ claim(
     "max_{s,a} ||T(s, a) - T_hat(s, a)||_1: P^pi_s - P_hat^pi_s is a convex combination over "
     "actions, so a deterministic policy attains the supremum. Implemented by "
     "simlemma.premises.transition_error (for one policy: max_s ||P^pi_s - P_hat^pi_s||_1); "
-    "used by simlemma.compare and simlemma.witnesses.",
+    "used by simlemma.compare and simlemma.witnesses. The printed premise is an inequality; the "
+    "code returns the number it constrains, read as the smallest eps_T that satisfies it (code "
+    "= printed formula under that reading).",
     Status.DEFINITION,
 )
 
@@ -40,7 +46,8 @@ claim(
     "Definition, the reward premise: for all pi, ||R^pi - R_hat^pi||_inf <= eps_R. The "
     "smallest such eps_R is max_{s,a} |R(s, a) - R_hat(s, a)| (attained by a deterministic "
     "policy). Implemented by simlemma.premises.reward_error (for one policy: "
-    "max_s |R^pi_s - R_hat^pi_s|); used by simlemma.compare and simlemma.witnesses.",
+    "max_s |R^pi_s - R_hat^pi_s|); used by simlemma.compare and simlemma.witnesses. Read, like "
+    "Eq. 4.2, as the smallest eps_R that satisfies the printed premise.",
     Status.DEFINITION,
 )
 
@@ -50,7 +57,8 @@ claim(
     "The Bellman equation: V^pi = sum_t gamma^t (P^pi)^t R^pi satisfies V^pi = R^pi + gamma "
     "P^pi sum_t gamma^t (P^pi)^t R^pi = R^pi + gamma P^pi V^pi, for gamma < 1 and any policy "
     "(the series converges absolutely since P^pi is stochastic). tabular.evaluate computes "
-    "V^pi by solving (I - gamma P^pi) V = R^pi.",
+    "V^pi by solving (I - gamma P^pi) V = R^pi; it equals the printed series and both printed "
+    "right-hand sides (code = printed formula).",
     Status.HOLDS,
 )
 
@@ -69,7 +77,9 @@ def _pair(rng: np.random.Generator):
     return MDP(P, R, gamma), MDP(P_hat, R_hat, gamma), pi
 
 
-def _chain_loops(m: MDP, pi: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+def printed_eq_4_1(m: MDP, pi: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    r"""Eq. 4.1 as printed: ``P^\pi_{s,s'} = \sum_{a} T(s'|s, a) \pi(a|s)`` and
+    ``R^\pi_s = \sum_a R(s, a) \pi(a|s)``, by loops."""
     S, A = m.R.shape
     P_pi, R_pi = np.zeros((S, S)), np.zeros(S)
     for s in range(S):
@@ -92,11 +102,24 @@ def policy_chain_is_eq_4_1(profile: Profile) -> Evidence:
     for _ in range(n):
         m, _, pi = _pair(rng)
         P_pi, R_pi = policy_chain(m, pi)
-        L_P, L_R = _chain_loops(m, pi)
+        L_P, L_R = printed_eq_4_1(m, pi)
         impl += [P_pi.ravel(), R_pi]
         direct += [L_P.ravel(), L_R]
     return agreement("Eq. 4.1", np.concatenate(impl), np.concatenate(direct), instances=n,
                      uses=[("_chain", ["tabular/solvers.py"])])  # fmt: skip
+
+
+def printed_eq_4_2(P_pi: np.ndarray, P_hat_pi: np.ndarray) -> float:
+    r"""The constant of Eq. 4.2 for one policy, as printed: the least ``\epsilon_T`` with
+    ``\|P^\pi_s - \hat P^\pi_s\|_1 \le \epsilon_T`` for every ``s``, by loops."""
+    S = len(P_pi)
+    return max(sum(abs(P_pi[s, t] - P_hat_pi[s, t]) for t in range(S)) for s in range(S))
+
+
+def printed_eq_4_3(R_pi: np.ndarray, R_hat_pi: np.ndarray) -> float:
+    r"""The constant of Eq. 4.3 for one policy, as printed: the least ``\epsilon_R`` with
+    ``\|R^\pi - \hat R^\pi\|_\infty \le \epsilon_R``, by loops."""
+    return max(abs(R_pi[s] - R_hat_pi[s]) for s in range(len(R_pi)))
 
 
 def _premise_check(profile: Profile, claim_id: str, which: str) -> Evidence:
@@ -109,12 +132,10 @@ def _premise_check(profile: Profile, claim_id: str, which: str) -> Evidence:
         m, mh, pi = _pair(rng)
         S, A = m.R.shape
 
-        def of_policy(p: np.ndarray, m: MDP = m, mh: MDP = mh, S: int = S) -> float:
+        def of_policy(p: np.ndarray, m: MDP = m, mh: MDP = mh) -> float:
             """The printed premise for one policy, by loops."""
-            (P_pi, R_pi), (Q_pi, U_pi) = _chain_loops(m, p), _chain_loops(mh, p)
-            if which == "T":
-                return max(sum(abs(P_pi[s, t] - Q_pi[s, t]) for t in range(S)) for s in range(S))
-            return max(abs(R_pi[s] - U_pi[s]) for s in range(S))
+            (P_pi, R_pi), (Q_pi, U_pi) = printed_eq_4_1(m, p), printed_eq_4_1(mh, p)
+            return printed_eq_4_2(P_pi, Q_pi) if which == "T" else printed_eq_4_3(R_pi, U_pi)
 
         # the all-policy constant: the best deterministic policy, state by state
         if which == "T":
@@ -146,6 +167,17 @@ def reward_error_is_eq_4_3(profile: Profile) -> Evidence:
     return _premise_check(profile, "eq-4.3", "R")
 
 
+def printed_eq_4_5(P_pi: np.ndarray, R_pi: np.ndarray, gamma: float, V: np.ndarray, T: int):
+    r"""Eq. 4.5 as printed, ``V^\pi = R^\pi + \gamma P^\pi \sum_{t=0}^{\infty} \gamma^t
+    (P^\pi)^t R^\pi = R^\pi + \gamma P^\pi V^\pi``, the series cut after ``T`` terms.
+    Returns ``(series, middle, right)``: the series, the middle and the right-hand side."""
+    term, series = R_pi.copy(), np.zeros_like(R_pi)
+    for _t in range(T):  # sum_{t < T} gamma^t (P^pi)^t R^pi
+        series += term
+        term = gamma * (P_pi @ term)
+    return series, R_pi + gamma * P_pi @ series, R_pi + gamma * P_pi @ V
+
+
 @check("eq-4.5")
 def bellman_equation_and_series(profile: Profile) -> Evidence:
     """V from tabular.evaluate against the truncated series (tail below 1e-11 V_MAX) and the
@@ -155,24 +187,21 @@ def bellman_equation_and_series(profile: Profile) -> Evidence:
     worst_series = worst_residual = worst_middle = 0.0
     for _ in range(n):
         m, _, pi = _pair(rng)
-        P_pi, R_pi = _chain_loops(m, pi)
+        P_pi, R_pi = printed_eq_4_1(m, pi)
         v_max = 1.0 / (1.0 - m.gamma)
         T = int(np.ceil(np.log(1e-11) / np.log(m.gamma))) + 1 if m.gamma > 0 else 1
-        term, series = R_pi.copy(), np.zeros_like(R_pi)
-        for _t in range(T):  # sum_{t < T} gamma^t (P^pi)^t R^pi
-            series += term
-            term = m.gamma * (P_pi @ term)
         V = evaluate(m, pi)
+        series, middle, right = printed_eq_4_5(P_pi, R_pi, m.gamma, V, T)
         worst_series = max(worst_series, float(np.max(np.abs(V - series))) / v_max)
-        worst_residual = max(worst_residual,
-                             float(np.max(np.abs(R_pi + m.gamma * P_pi @ V - V))) / v_max)
-        middle = R_pi + m.gamma * P_pi @ series
+        worst_residual = max(worst_residual, float(np.max(np.abs(right - V))) / v_max)
         worst_middle = max(worst_middle, float(np.max(np.abs(middle - series))) / v_max)
     passed = worst_series < 1e-9 and worst_residual < 1e-12 and worst_middle < 1e-9
     return Evidence(
         kind="property",
         passed=passed,
-        summary=f"on {n} seeded MDPs and policies: |V - series| / V_MAX <= {worst_series:.1e}, "
+        summary=f"on {n} seeded MDPs and policies, code = printed formula (tabular.evaluate "
+        f"against the printed Eq. 4.5): "
+        f"|V - series| / V_MAX <= {worst_series:.1e}, "
         f"Bellman residual / V_MAX <= {worst_residual:.1e}, |R + gamma P series - series| / "
         f"V_MAX <= {worst_middle:.1e}",
         instances=n,

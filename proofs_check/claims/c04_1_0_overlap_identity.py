@@ -19,9 +19,38 @@ claim(
     "Sec. 4.1.2, Eq. 4.7-4.8",
     "For two probability vectors p and p_hat with overlap p_bar = min(p, p_hat) (elementwise), "
     "the overlap mass is ||p_bar||_1 = 1 - ||p - p_hat||_1 / 2; Eq. 4.7's step "
-    "||p - p_bar||_1 = ||p||_1 - ||p_bar||_1 holds because p - p_bar >= 0.",
+    "||p - p_bar||_1 = ||p||_1 - ||p_bar||_1 holds because p - p_bar >= 0. Every line of the two "
+    "printed displays holds as printed (Eq. 4.8's first line thresholds p - p_bar, which is "
+    "already non-negative, so [p - p_bar]^+ = p - p_bar), and simlemma.bounds.overlap_mass "
+    "computes ||p_bar||_1 (code = printed formula).",
     Status.HOLDS,
 )
+
+
+def printed_eq_4_7(p: np.ndarray, p_hat: np.ndarray) -> list[float]:
+    r"""Eq. 4.7's chain as printed, ``\|p - \bar p\|_1 = \sum_i |p_i - \bar p_i| = \sum_i p_i
+    - \sum_i \bar p_i = \|p\|_1 - \|\bar p\|_1`` with ``\bar p_i = \min(p_i, \hat p_i)``,
+    each member by loops."""
+    bar = [min(a, b) for a, b in zip(p, p_hat, strict=True)]
+    return [sum(abs(a - b) for a, b in zip(p, bar, strict=True)),
+            sum(abs(a - b) for a, b in zip(p, bar, strict=True)),
+            sum(p) - sum(bar),
+            sum(abs(a) for a in p) - sum(abs(b) for b in bar)]
+
+
+def printed_eq_4_8(p: np.ndarray, p_hat: np.ndarray) -> list[float]:
+    r"""Eq. 4.8's lines as printed: ``\|p - \hat p\|_1``, ``\|[p - \bar p]^+\|_1 + \|\hat p -
+    \bar p\|_1``, ``\|p - \bar p\|_1 + \|\hat p - \bar p\|_1``, ``\|p\|_1 - \|\bar p\|_1 +
+    \|\hat p\|_1 - \|\bar p\|_1``, ``1 + 1 - 2 \|\bar p\|_1``; then the conclusion
+    ``\|\bar p\|_1 = 1 - \|p - \hat p\|_1 / 2`` as its last entry (the printed right side)."""
+    bar = [min(a, b) for a, b in zip(p, p_hat, strict=True)]
+    l1 = sum(abs(a - b) for a, b in zip(p, p_hat, strict=True))
+    n_bar = sum(bar)
+    d_p = sum(abs(a - b) for a, b in zip(p, bar, strict=True))
+    d_q = sum(abs(a - b) for a, b in zip(p_hat, bar, strict=True))
+    plus = sum(max(a - b, 0.0) for a, b in zip(p, bar, strict=True))
+    return [l1, plus + d_q, d_p + d_q, sum(p) - n_bar + sum(p_hat) - n_bar, 2 - 2 * n_bar,
+            1 - l1 / 2]
 
 
 @check("eq-4.8")
@@ -49,12 +78,17 @@ def overlap_identity_random(profile: Profile) -> Evidence:
         p, q = rng.dirichlet(np.full(S[k], alpha), size=2)
         q[rng.random(S[k]) < 0.3] = 0.0
         q = q / q.sum() if q.sum() > 0 else np.eye(S[k])[0]
-        err = abs(bounds.overlap_mass(p, q) - (1 - np.abs(p - q).sum() / 2))
+        lines7, lines8 = printed_eq_4_7(p, q), printed_eq_4_8(p, q)
+        code = float(bounds.overlap_mass(p, q))
+        err = max(abs(code - lines8[-1]), max(lines8[:5]) - min(lines8[:5]),
+                  max(lines7) - min(lines7), abs(lines7[-1] - (1 - code)))
         worst = max(worst, float(err))
     return Evidence(
         kind="property",
         passed=worst <= 1e-14,
-        summary=f"max |overlap_mass - (1 - L1/2)| = {worst:.2e} over random sparse pairs",
+        summary=f"code = printed formula: overlap_mass = 1 - ||p - p_hat||_1 / 2 and every line "
+        f"of the printed Eq. 4.7 and 4.8 agree (max |difference| {worst:.2e}) over {n} random "
+        "sparse pairs",
         instances=n,
         details={"max_abs_error": worst},
     )

@@ -72,9 +72,15 @@ claim(
     "per-entry transition error eps_T and reward error eps_R, |V - V_hat| <= R_MAX/(1-gamma) - "
     "(R_MAX - eps_R)/(1 - gamma + (|S|-1) eps_T).",
     Status.TEXT_ERROR,
-    erratum="App. B.3, definition of an option: the tuple is (I_o, beta_o, pi_o) but the next "
-    "clause writes 'beta_0 ⊆ S' (a zero for the letter o). Corrected: beta_o ⊆ S is the set the "
-    "option terminates in. (Notation only; the bound itself is verified numerically.)",
+    erratum="App. B.3: (1) the definition of an option: the tuple is (I_o, beta_o, pi_o) but "
+    "the next clause writes 'beta_0 ⊆ S' (a zero for the letter o); corrected: beta_o ⊆ S is "
+    "the set the option terminates in. (2) 'we can follow the same algebraic steps as in the "
+    "main body': the step mirroring Eq. 4.10's induction, ||M^t||_1 >= b^t with b = gamma - "
+    "(|S|-1) eps_T, needs b >= 0, which B.3 does not assume; for (|S|-1) eps_T > gamma an even "
+    "power of b is positive while the overlap can be 0 (z3 counterexample recorded in the "
+    "proof chain). Corrected: ||M^t||_1 >= max(0, b)^t, which gives R_MAX/(1-gamma) - "
+    "(R_MAX - eps_R)/(1 - max(0, b)) (the supremum, beyond-options), at most the printed bound; "
+    "so the printed bound holds for every eps_T, its proof only for (|S|-1) eps_T <= gamma.",
 )
 
 

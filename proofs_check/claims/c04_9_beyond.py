@@ -249,8 +249,11 @@ claim(
     "Theorem 1, Eq. 4.11 and its witness (Sec. 4.1.4, two states)",
     "With a single state both models send all mass back to it, so transitions cannot differ and "
     "the exact supremum of |V - V_hat| is eps_r/(1 - gamma) (attained by rewards r_max and "
-    "r_max - eps_r), strictly below Eq. 4.11 whenever eps_t > 0 and eps_r < r_max; from two "
-    "states on Eq. 4.11 is attained (the thesis's witness; adv-thm-1).",
+    "r_max - eps_r), strictly below Eq. 4.11 whenever gamma > 0, eps_t > 0 and eps_r < r_max "
+    "(at gamma = 0 both are eps_r); from two states on Eq. 4.11 is attained (the thesis's "
+    "witness; adv-thm-1). Likewise with one state the supremum is min(eps_r/(1 - gamma), "
+    "v_max) under Theorem 2's premises and eps_r H over H undiscounted steps (sharp_vmax and "
+    "sharp_finite with n_states=1), each attained.",
     Status.TIGHT,
     ours=True,
 )

@@ -1,5 +1,6 @@
-"""Sec. 5.1's numbered definitions not covered by a claim: DOIE's bootstrap target (Eq. 5.2),
-its greedy action (Eq. 5.3) and the weighted metric (Eq. 5.7). Status *definition* (see
+"""Sec. 5.1's numbered definitions not covered by a claim: DOIE's bootstrap target (Eq. 5.2, an
+erratum: it is printed at the current state), its greedy action (Eq. 5.3) and the weighted
+metric (Eq. 5.7). Status *definition* where the printed formula is the code's (see
 :mod:`._definitions`)."""
 
 from __future__ import annotations
@@ -10,25 +11,36 @@ from tabular import knownness as kn
 from tabular import rules
 
 from ..ledger import Evidence, Profile, Status, check, claim
-from ._definitions import agreement
+from ._definitions import agreement, erratum_agreement
 
 claim(
     "eq-5.2",
     "Sec. 5.1, Eq. 5.2",
-    "Definition, DOIE's bootstrapping: Q(s, a) <- r(s, a) + max_a' gamma Q^+(s', a'), with "
-    "Q^+ = kappa Q + (1 - kappa) Q_MAX (Eq. 5.1) at the next pairs (s', a'). Implemented by "
-    "tabular.rules.doie_target(r, q_next, knownness_next, q_max_next, gamma); used by "
-    "deep.targets (the 'doie' rule).",
-    Status.DEFINITION,
+    "DOIE's bootstrapping, as intended: Q(s, a) <- r(s, a) + max_a' gamma Q^+(s', a'), the "
+    "next state's optimistic values, Q^+ = kappa Q + (1 - kappa) Q_MAX (Eq. 5.1) at the next "
+    "pairs (s', a'). Implemented by tabular.rules.doie_target(r, q_next, knownness_next, "
+    "q_max_next, gamma); used by deep.targets (the 'doie' rule). The printed Eq. 5.2 takes "
+    "Q^+ at the current state s instead (see the erratum); the code implements the corrected "
+    "form.",
+    Status.TEXT_ERROR,
+    erratum="Sec. 5.1, Eq. 5.2 prints Q(s, a) <- r(s, a) + max_a' gamma Q^+(s, a'): the "
+    "bootstrap is taken at the current state s, which makes the target depend on s's own "
+    "optimistic values and never on where the transition leads. The surrounding text says the "
+    "opposite (knownness 'modulates only the next-state's value'), Eq. 2.5 and 2.7 bootstrap "
+    "from s_{t+1}, and the code does too. Corrected: Q(s, a) <- r(s, a) + gamma max_a' "
+    "Q^+(s', a'). The two differ whenever the current and next states' optimistic values "
+    "differ (a seeded input is recorded). Appendix C.4.4 cites Eq. 5.2 and 5.3 as 'equation 3 "
+    "and equation 4' (the paper's numbering).",
 )
 
 claim(
     "eq-5.3",
     "Sec. 5.1, Eq. 5.3",
-    "Definition, DOIE's acting: pi_{Q+}(s) = argmax_a Q^+(s, a), with the knownness of the "
-    "current pairs (s, a) (ties to the lowest action index). Implemented by "
+    "Definition, DOIE's acting, as printed: pi_{Q+}(s) = argmax_a Q^+(s, a), with the "
+    "knownness of the current pairs (s, a). The printed argmax leaves ties open; we break them "
+    "to the lowest action index, as numpy's argmax does. Implemented by "
     "tabular.rules.doie_action(q, knownness, q_max); used by deep.dqn (acting) and "
-    "deep.targets (double DQN's choice of a').",
+    "deep.targets (double DQN's choice of a'). Code = printed formula.",
     Status.DEFINITION,
 )
 
@@ -39,7 +51,7 @@ claim(
     "Implemented by tabular.knownness.distances(x, y, A) (pairwise, A a matrix; A = None is "
     "the plain L2); tabular.knownness.CoveringSet and deep.novelty.knownness take a diagonal "
     "A as a vector and scale x * A, the same metric. Used by tabular.knownness.d_min "
-    "(Eq. 5.5) and so by the knownness of Eq. 5.4 and 5.8-5.9.",
+    "(Eq. 5.5) and so by the knownness of Eq. 5.4 and 5.8-5.9. Code = printed formula.",
     Status.DEFINITION,
 )
 
@@ -54,17 +66,57 @@ def _next_state_values(profile: Profile, claim_id: str):
     return rng, N, A, q, kappa, q_max
 
 
+def _q_plus(q: float, kappa: float, q_max: float) -> float:
+    """Eq. 5.1, one pair: kappa Q + (1 - kappa) Q_MAX."""
+    return kappa * q + (1 - kappa) * q_max
+
+
+def printed_eq_5_2(r: float, gamma: float, q_s, kappa_s, q_max_s) -> float:
+    r"""Eq. 5.2 as printed: ``Q(s, a) \leftarrow r(s, a) + \max_{a'} \gamma Q^+(s, a')``, with
+    ``Q^+`` of Eq. 5.1 at the *current* state's pairs ``(s, a')`` (the rows ``q_s``,
+    ``kappa_s``, ``q_max_s`` over ``a'``)."""
+    return r + max(gamma * _q_plus(q_s[a], kappa_s[a], q_max_s[a]) for a in range(len(q_s)))
+
+
+def corrected_eq_5_2(r: float, gamma: float, q_next, kappa_next, q_max_next) -> float:
+    r"""Eq. 5.2 corrected: ``r(s, a) + \gamma \max_{a'} Q^+(s', a')``, at the next state."""
+    return r + gamma * max(_q_plus(q_next[a], kappa_next[a], q_max_next[a])
+                           for a in range(len(q_next)))
+
+
 @check("eq-5.2")
-def doie_target_is_eq_5_2(profile: Profile) -> Evidence:
+def doie_target_is_corrected_eq_5_2(profile: Profile) -> Evidence:
+    """Seeded transitions (s, a, r, s') with the current and the next state's Q, knownness and
+    Q_MAX rows: the code's target against the printed (current state) and corrected (next
+    state) Eq. 5.2."""
     rng, N, A, q, kappa, q_max = _next_state_values(profile, "eq-5.2")
+    q_s = rng.normal(0, 2, (N, A))  # the current state's rows
+    kappa_s, q_max_s = rng.uniform(0, 1, (N, A)), rng.uniform(0, 4, (N, A))
     r = rng.uniform(0, 1, N)
     gamma = rng.uniform(0, 0.999, N)
-    impl = rules.doie_target(r, q, kappa, q_max, gamma)
-    direct = np.array([r[i] + max(gamma[i] * (kappa[i, a] * q[i, a]
-                                               + (1 - kappa[i, a]) * q_max[i, a])
-                                  for a in range(A)) for i in range(N)])  # fmt: skip
-    return agreement("Eq. 5.2", impl, direct, instances=N, atol=1e-12, rtol=1e-12,
-                     uses=[("doie_target", ["deep/targets.py"])])
+    code = rules.doie_target(r, q, kappa, q_max, gamma)
+    printed = [printed_eq_5_2(r[i], gamma[i], q_s[i], kappa_s[i], q_max_s[i]) for i in range(N)]
+    corrected = [corrected_eq_5_2(r[i], gamma[i], q[i], kappa[i], q_max[i]) for i in range(N)]
+    inputs = [{"r": r[i], "gamma": gamma[i], "Q(s, .)": q_s[i], "kappa(s, .)": kappa_s[i],
+               "Q_MAX(s, .)": q_max_s[i], "Q(s', .)": q[i], "kappa(s', .)": kappa[i],
+               "Q_MAX(s', .)": q_max[i]} for i in range(N)]  # fmt: skip
+    return erratum_agreement("Eq. 5.2", printed=printed, corrected=corrected, code=list(code),
+                             inputs=inputs, atol=1e-12, rtol=1e-12,
+                             uses=[("doie_target", ["deep/targets.py"])])
+
+
+def printed_eq_5_3(q_s, kappa_s, q_max_s) -> int:
+    r"""Eq. 5.3 as printed: ``\pi_{Q^+}(s) = \arg\max_a Q^+(s, a)`` (the first maximiser)."""
+    vals = [_q_plus(q_s[a], kappa_s[a], q_max_s[a]) for a in range(len(q_s))]
+    return vals.index(max(vals))
+
+
+def printed_eq_5_7(x1, x2, A: np.ndarray) -> float:
+    r"""Eq. 5.7 as printed: ``d(x_1, x_2) = \|A x_1 - A x_2\|_2``, by loops."""
+    k = len(x1)
+    Ax1 = [sum(A[r, c] * x1[c] for c in range(k)) for r in range(A.shape[0])]
+    Ax2 = [sum(A[r, c] * x2[c] for c in range(k)) for r in range(A.shape[0])]
+    return float(np.sqrt(sum((a - b) ** 2 for a, b in zip(Ax1, Ax2, strict=True))))
 
 
 @check("eq-5.3")
@@ -73,12 +125,10 @@ def doie_action_is_eq_5_3(profile: Profile) -> Evidence:
     q[: N // 4] = np.round(q[: N // 4])  # exact ties among the known pairs
     kappa[: N // 4] = 1.0
     impl = rules.doie_action(q, kappa, q_max)
-    direct = []
-    for i in range(N):
-        vals = [kappa[i, a] * q[i, a] + (1 - kappa[i, a]) * q_max[i, a] for a in range(A)]
-        direct.append(vals.index(max(vals)))  # the first maximiser
+    direct = [printed_eq_5_3(q[i], kappa[i], q_max[i]) for i in range(N)]
     return agreement("Eq. 5.3", np.asarray(impl), np.array(direct), instances=N,
-                     uses=[("doie_action", ["deep/dqn.py", "deep/targets.py"])])
+                     uses=[("doie_action", ["deep/dqn.py", "deep/targets.py"])],
+                     reading="with ties to the lowest action")
 
 
 @check("eq-5.7")
@@ -93,10 +143,8 @@ def distances_are_eq_5_7(profile: Profile) -> Evidence:
         a = rng.uniform(0.1, 3, k)
         for M, got in ((A, kn.distances(x, y, A)), (np.diag(a), kn.distances(x * a, y * a)),
                        (np.eye(k), kn.distances(x, y))):
-            Ax = [[sum(M[r, c] * x[i, c] for c in range(k)) for r in range(k)] for i in range(nx)]
-            Ay = [[sum(M[r, c] * y[j, c] for c in range(k)) for r in range(k)] for j in range(ny)]
-            want = np.array([[np.sqrt(sum((Ax[i][r] - Ay[j][r]) ** 2 for r in range(k)))
-                              for j in range(ny)] for i in range(nx)])  # fmt: skip
+            want = np.array([[printed_eq_5_7(x[i], y[j], M) for j in range(ny)]
+                             for i in range(nx)])
             impl.append(got.ravel())
             direct.append(want.ravel())
     return agreement("Eq. 5.7", np.concatenate(impl), np.concatenate(direct), instances=3 * n,

@@ -1,5 +1,9 @@
-"""Sec. 6.1.3: MBIE's optimistic transition (Eq. 6.1), its backup (Eq. 6.2) and how far it
-raises the target.
+"""Sec. 6.1.3: MBIE's optimistic transition (Eq. 6.1), its backup (Eq. 6.2, an erratum: its
+indices do not match Eq. 6.1's) and how far it raises the target.
+
+The printed Eq. 6.1 is evaluated directly as the linear program it is (``printed_eq_6_1``,
+HiGHS), and Eq. 6.2 with the printed indices (``printed_eq_6_2``), against
+``tabular.optimistic`` and ``tabular.backups.mbie_backup``.
 """
 
 from __future__ import annotations
@@ -7,11 +11,13 @@ from __future__ import annotations
 import numpy as np
 from scipy.optimize import linprog
 
+from tabular import MDP
 from tabular.backups import empirical_backup, mbie_backup
-from tabular.optimistic import optimistic_transition
+from tabular.optimistic import optimistic_expectation, optimistic_transition
 
 from ..ledger import Evidence, Profile, Status, check, claim
 from ._backup_rows import _rows
+from ._definitions import erratum_agreement
 
 claim(
     "eq-6.1",
@@ -19,14 +25,32 @@ claim(
     "With an absorbing state of value V_MAX >= max V appended, the maximiser of sum T_hat V over "
     "the L1 ball ||T_hat - T_tilde||_1 <= eps_T moves exactly eps_T/2 of probability from the "
     "lowest-value successors (draining them in increasing order of value) to the V_MAX state; "
-    "its value equals the linear program's optimum.",
+    "its value equals the linear program's optimum. Without the V_MAX state the printed "
+    "maximum over distributions on the successors is attained by moving the mass to the best "
+    "successor. tabular.optimistic.optimistic_transition / optimistic_expectation compute the "
+    "printed argmax and maximum (code = printed formula; the printed |.|_1 is the L1 norm, and "
+    "V_hat_i is read as the value the backup multiplies, see eq-6.2).",
     Status.HOLDS,
 )
 claim(
     "eq-6.2",
     "Sec. 6.1.3, Eq. 6.2 (and the identical second line of Eq. D.1)",
-    "Because T_hat(s, a) sums to 1, R_hat + gamma sum T_hat V = sum T_hat (R_hat + gamma V).",
-    Status.HOLDS,
+    "MBIE's backup at step i: Q_hat_i(s, a) = R_hat(s, a) + gamma sum_s' T_hat_i(s, a, s') "
+    "V_hat_{i-1}(s'), with T_hat_i Eq. 6.1's maximiser against V_hat_{i-1}, the values it "
+    "multiplies; because T_hat sums to 1 this equals sum_s' T_hat (R_hat + gamma V_hat_{i-1}) "
+    "(the printed second line). Implemented by tabular.backups.mbie_backup (r + eps_r + gamma "
+    "times the optimistic expectation of the values passed). The printed indices disagree (see "
+    "the erratum); the code implements the corrected form.",
+    Status.TEXT_ERROR,
+    erratum="Sec. 6.1.3, Eq. 6.1-6.2: Eq. 6.2's left side is Q_hat_t while its right side uses "
+    "V_hat_{i-1} ('at the i-th step'), and the T_hat it uses is Eq. 6.1's maximiser against "
+    "V_hat_i, not against the V_hat_{i-1} it multiplies. Read literally (T_hat chosen for "
+    "V_hat_i, applied to V_hat_{i-1}) the backup falls below MBIE's whenever the two iterates "
+    "order the successors differently (a seeded pair of successive iterates is recorded), and "
+    "V_hat_i, the maximum of Q_hat_i, is not available when Q_hat_i is computed. Corrected: "
+    "Q_hat_i(s, a) <- R_hat(s, a) + gamma max_{||T_hat - T_tilde(s, a)||_1 <= eps_T} sum_s' "
+    "T_hat(s') V_hat_{i-1}(s'). Appendix D.1 repeats the backup with one index, t, consistently "
+    "(its first line drops the hat of V_hat_{t-1}).",
 )
 claim(
     "sec-6.1.3",
@@ -45,8 +69,11 @@ claim(
 )
 
 
-def _lp_value(p: np.ndarray, v: np.ndarray, eps: float) -> float:
-    """max q . v over the simplex with ||q - p||_1 <= eps, by HiGHS (variables q, u)."""
+def printed_eq_6_1_argmax(p: np.ndarray, v: np.ndarray, eps: float) -> np.ndarray:
+    r"""Eq. 6.1 as printed: ``\hat T(s, a) = \arg\max_{|\hat T(s, a) - \tilde T(s, a)|_1
+    \le \epsilon_T(s, a)} \sum_{s'} \hat T(s, a, s') \hat V_i(s')`` over distributions
+    ``\hat T``, solved as the linear program it is (HiGHS; variables ``q`` and
+    ``u >= |q - p|``)."""
     S = len(p)
     eye = np.eye(S)
     A_ub = np.block([[eye, -eye], [-eye, -eye], [np.zeros((1, S)), np.ones((1, S))]])
@@ -56,7 +83,16 @@ def _lp_value(p: np.ndarray, v: np.ndarray, eps: float) -> float:
                   b_eq=[1.0], bounds=(0, None), method="highs")
     if res.status != 0:
         raise RuntimeError(f"HiGHS failed: {res.message}")
-    return -float(res.fun)
+    return np.asarray(res.x[:S])
+
+
+def printed_eq_6_1(p: np.ndarray, v: np.ndarray, eps: float) -> float:
+    """The printed maximum of Eq. 6.1, ``sum_s' T_hat(s') V(s')`` at the printed argmax."""
+    return float(printed_eq_6_1_argmax(p, v, eps) @ v)
+
+
+#: The former name of :func:`printed_eq_6_1`.
+_lp_value = printed_eq_6_1
 
 
 @check("eq-6.1")
@@ -66,12 +102,18 @@ def optimistic_transition_vs_lp(profile: Profile) -> Evidence:
     worst_lp = worst_mass = 0.0
     order_ok = True
     n = profile.instances
-    for p, v, eps, _, _ in _rows(rng, n, v_max):
+    for k, (p, v, eps, _, _) in enumerate(_rows(rng, n, v_max)):
         q = optimistic_transition(p, v, eps, v_max=v_max)
         q_lp = optimistic_transition(p, v, eps, v_max=v_max, method="highs")
-        lp = _lp_value(np.append(p, 0.0), np.append(v, v_max), eps)
+        lp = printed_eq_6_1(np.append(p, 0.0), np.append(v, v_max), eps)  # footnote 2's state
         val = float(q @ np.append(v, v_max))
         worst_lp = max(worst_lp, abs(val - lp), abs(float(q_lp @ np.append(v, v_max)) - lp))
+        if k % 4 == 0:  # the printed maximum over the successors alone (no V_MAX state)
+            plain = printed_eq_6_1(p, v, eps)
+            q0 = optimistic_transition(p, v, eps)
+            worst_lp = max(worst_lp, abs(float(q0 @ v) - plain),
+                           abs(float(optimistic_expectation(p, v, eps)) - plain))
+            order_ok &= bool(np.abs(q0 - p).sum() <= eps + 1e-12 and abs(q0.sum() - 1) < 1e-12)
         taken = p - q[:-1]
         worst_mass = max(worst_mass, abs(q[-1] - eps / 2), abs(taken.sum() - eps / 2),
                          float(-taken.min()))
@@ -82,8 +124,10 @@ def optimistic_transition_vs_lp(profile: Profile) -> Evidence:
     return Evidence(
         kind="property",
         passed=worst_lp <= 1e-6 and worst_mass <= 1e-12 and order_ok,
-        summary=f"sort maximiser = HiGHS LP (ours and tabular's) within {worst_lp:.1e}; mass on "
-        f"the V_MAX state = eps_T/2 (error {worst_mass:.1e}), taken from the lowest values first",
+        summary=f"code = printed formula: the sort maximiser's value = the printed Eq. 6.1 solved "
+        f"as an LP by HiGHS, with footnote 2's V_MAX state and without it (within "
+        f"{worst_lp:.1e}; without it on every fourth row); mass on the V_MAX state = eps_T/2 "
+        f"(error {worst_mass:.1e}), taken from the lowest values first",
         instances=n,
     )
 
@@ -105,6 +149,64 @@ def backup_lines_equal(profile: Profile) -> Evidence:
         summary=f"|line 1 - line 2| and |line 1 - mbie_backup| <= {worst:.1e}",
         instances=profile.instances,
     )
+
+
+def printed_eq_6_2(r_hat: float, p: np.ndarray, eps: float, gamma: float, v_i: np.ndarray,
+                   v_im1: np.ndarray) -> tuple[float, float]:
+    r"""Eq. 6.2 as printed, with Eq. 6.1's ``\hat T`` (maximiser against ``\hat V_i``):
+    ``\hat Q_t(s, a) \leftarrow \hat R(s, a) + \gamma \sum_{s'} \hat T(s, a, s')
+    \hat V_{i-1}(s') = \sum_{s'} \hat T(s, a, s') (\hat R(s, a) + \gamma \hat V_{i-1}(s'))``.
+    Returns both lines."""
+    t_hat = printed_eq_6_1_argmax(p, v_i, eps)
+    first = r_hat + gamma * sum(t_hat[j] * v_im1[j] for j in range(len(p)))
+    second = sum(t_hat[j] * (r_hat + gamma * v_im1[j]) for j in range(len(p)))
+    return float(first), float(second)
+
+
+def corrected_eq_6_2(r_hat: float, p: np.ndarray, eps: float, gamma: float,
+                     v_im1: np.ndarray) -> float:
+    r"""Eq. 6.2 corrected: ``\hat R(s, a) + \gamma \max_{\|\hat T - \tilde T\|_1 \le
+    \epsilon_T} \sum_{s'} \hat T(s') \hat V_{i-1}(s')``, ``\hat T`` chosen against the
+    values it multiplies."""
+    return r_hat + gamma * printed_eq_6_1(p, v_im1, eps)
+
+
+@check("eq-6.2")
+def mbie_backup_is_corrected_eq_6_2(profile: Profile) -> Evidence:
+    """Successive iterates V_hat_{i-1}, V_hat_i of MBIE's value iteration on random empirical
+    models: the code's backup of V_hat_{i-1} against the printed Eq. 6.2 (T_hat chosen for
+    V_hat_i) and the corrected one (T_hat chosen for V_hat_{i-1})."""
+    rng = np.random.default_rng(profile.rng_seed("eq-6.2", "iterates"))
+    printed, corrected, code, inputs = [], [], [], []
+    line_gap = 0.0
+    for _ in range(min(20, max(5, profile.instances // 40))):
+        S, A = int(rng.integers(2, 5)), int(rng.integers(1, 3))
+        m = MDP(rng.dirichlet(np.full(S, 0.5), (S, A)), rng.uniform(0, 1, (S, A)),
+                float(rng.choice([0.5, 0.9])))
+        eps_t, eps_r = float(rng.uniform(0.1, 1.5)), float(rng.uniform(0, 0.1))
+        v_prev = rng.uniform(0, 1 / (1 - m.gamma), S)  # V_hat_0
+        for _i in range(3):
+            q = np.array([[float(mbie_backup(m.R[s, a], m.P[s, a], v_prev, m.gamma, eps_t, eps_r))
+                           for a in range(A)] for s in range(S)])
+            v_next = q.max(axis=1)  # V_hat_i
+            for s in range(S):
+                for a in range(A):
+                    r_hat = m.R[s, a] + eps_r
+                    first, second = printed_eq_6_2(r_hat, m.P[s, a], eps_t, m.gamma, v_next, v_prev)
+                    line_gap = max(line_gap, abs(first - second))
+                    printed.append(first)
+                    corrected.append(corrected_eq_6_2(r_hat, m.P[s, a], eps_t, m.gamma, v_prev))
+                    code.append(q[s, a])
+                    inputs.append({"R_hat": r_hat, "T_tilde": m.P[s, a], "eps_t": eps_t,
+                                   "gamma": m.gamma, "V_hat_i": v_next, "V_hat_i-1": v_prev})
+            v_prev = v_next
+    ev = erratum_agreement("Eq. 6.2", printed=printed, corrected=corrected, code=code,
+                           inputs=inputs, atol=1e-8, rtol=1e-8, min_gap=1e-7,
+                           details={"printed_lines_gap": line_gap})
+    below = sum(p_ < c - 1e-7 for p_, c in zip(printed, corrected, strict=True))
+    return Evidence(**{**ev.to_dict(), "passed": ev.passed and line_gap <= 1e-9,
+                       "summary": ev.summary + f" (below it on {below}: T_hat is chosen for "
+                       f"another vector); the two printed lines agree within {line_gap:.1e}"})
 
 
 @check("sec-6.1.3")

@@ -12,13 +12,19 @@ def register(sub: argparse._SubParsersAction) -> None:
         "check",
         help="run the claims ledger (every mathematical claim of the thesis)",
         description="Run every check of the claims ledger (proofs_check): symbolic (sympy), "
-        "property-based, adversarial worst-case search, Monte Carlo and proof-step audits. "
-        "Prints a table (id, thesis reference, status, evidence), a summary line and the "
+        "property-based, adversarial worst-case search, Monte Carlo, proof-step audits and "
+        "proof chains (each printed line a step discharged by z3 or sympy). Each status has a "
+        "basis: 'proved' when a proof chain of the claim, and every proof it cites, was "
+        "discharged step by step; 'tested' otherwise (a tested claim reads 'holds (tested)', "
+        "never a bare 'holds'). "
+        "Prints a table (id, thesis reference, status, basis, evidence), a summary line and the "
         "coverage of the thesis's numbered equations by the whole ledger (an entry covers the "
         "equations its reference cites; definitions have entries with the status "
         "'definition', whose checks compare the implementing code with the printed formula), "
         "writes "
-        "paper/claims.md (generated), and exits 1 when a claim does not earn its recorded "
+        "paper/claims.md and the proof certificates paper/proofs/<proof>/<step>.smt2 "
+        "(generated; --verify-proofs re-runs them), and exits 1 when a claim does not earn its "
+        "recorded "
         "status. worst=R is the largest measured/claimed ratio over the instances tried "
         "(<= 1 for a bound that holds, 1 when attained).",
     )
@@ -58,7 +64,45 @@ def register(sub: argparse._SubParsersAction) -> None:
         "stores nothing unless given)",
     )
     p.add_argument("--no-store", action="store_true", help="recompute every check, store none")
+    p.add_argument(
+        "--proofs",
+        metavar="DIR",
+        help="where to write the proof certificates (one SMT-LIB 2 or sympy file per step of "
+        "every proof chain run, and MANIFEST.json; default: proofs/ beside the report, "
+        "paper/proofs, written with the report)",
+    )
+    p.add_argument("--no-proofs", action="store_true", help="do not write proof certificates")
+    p.add_argument(
+        "--verify-proofs",
+        action="store_true",
+        help="do not run the ledger: re-run every certificate listed in the proofs directory's "
+        "MANIFEST.json through z3 (or sympy) and compare each answer with the recorded one; "
+        "exits 1 on any difference, missing or changed file",
+    )
     p.set_defaults(func=run)
+
+
+def _verify(directory: str) -> int:
+    from proofs_check.proofs.export import verify
+
+    try:
+        results = verify(directory)
+    except FileNotFoundError as exc:
+        from ..cli import UsageError
+
+        raise UsageError(f"--verify-proofs: {exc}") from None
+    bad = [r for r in results if not r.ok]
+    by_proof: dict[str, list] = {}
+    for r in results:
+        by_proof.setdefault(r.file.split("/", 1)[0], []).append(r)
+    for name, rs in by_proof.items():
+        n_ok = sum(r.ok for r in rs)
+        print(f"{name:<22} {n_ok}/{len(rs)} certificates re-checked to their recorded answers")
+    for r in bad:
+        print(f"MISMATCH {r.file}: recorded {r.recorded!r}, now {r.answer!r} ({r.reason})")
+    print(f"{len(results) - len(bad)} of {len(results)} certificates in {directory} re-check "
+          "to their recorded answers" + ("" if not bad else f"; {len(bad)} do not"))
+    return 1 if bad else 0
 
 
 def run(args: argparse.Namespace) -> int:
@@ -69,6 +113,12 @@ def run(args: argparse.Namespace) -> int:
 
     from ..cli import UsageError, output_dir, output_file
 
+    if args.verify_proofs:
+        if args.only or args.json or args.store:
+            raise UsageError("--verify-proofs re-checks certificates only; it takes --proofs DIR")
+        return _verify(args.proofs or "paper/proofs")
+    if args.proofs and args.no_proofs:
+        raise UsageError("--proofs and --no-proofs exclude each other")
     all_claims()
     only = None
     if args.only:
@@ -98,6 +148,11 @@ def run(args: argparse.Namespace) -> int:
         output_file(args.json, "--json")
     if not args.no_report:
         output_file(args.report, "--report")
+    proofs_dir = None
+    if args.proofs or (not args.no_report and not args.no_proofs):
+        # beside the report by default: paper/claims.md -> paper/proofs
+        proofs_dir = Path(args.proofs or Path(args.report).parent / "proofs")
+        output_dir(proofs_dir, "--proofs")
     if store is not None:
         output_dir(store, "--store")
     if args.backend == "dask":
@@ -132,6 +187,12 @@ def run(args: argparse.Namespace) -> int:
         print(coverage_line(res))
     if not args.no_report:
         print(f"wrote {write_claims_md(res, args.report)}")
+    if proofs_dir is not None:
+        from proofs_check.proofs.export import export
+
+        files = export(res, proofs_dir)
+        if files:
+            print(f"wrote {len(files)} proof certificates under {proofs_dir}")
     if args.json:
         path = Path(args.json)
         path.parent.mkdir(parents=True, exist_ok=True)
