@@ -27,7 +27,10 @@ of an entry that records a numbered equation defining something (an update rule,
 a quantity) rather than asserting it. A definition cannot be true or false; its entry says what
 the definition is and which code implements it, and its checks compute that the implementing
 function agrees with a direct evaluation of the printed formula on seeded inputs (and that the
-code said to use it calls it). Like any other status it is reported only when every check
+code said to use it calls it). Where the printed formula differs from the one the code
+implements, the entry is not a definition but an erratum (*holds, but the printed proof or
+text has an error*): its check evaluates the printed and the corrected formulas and stores an
+input on which they disagree. Like any other status it is reported only when every check
 passed. :mod:`proofs_check.equations` maps every numbered equation of the thesis to the entries
 covering it.
 """

@@ -4,13 +4,24 @@ summary and the CSV, all written atomically and byte-identically for the same co
 Layout of ``out`` (default ``results/validate/<name>/<profile>``)::
 
     records/<id>.json     one per configuration and seed (resumable)
+    code.json             the fingerprint of the code that produced the records
     summary.json          every measured quantity and every verdict, with the claim it tests
     <name>.csv            the experiment's flat rows
+
+Records are keyed by their configuration (:func:`tabular.sweep.run_sweep`) *and* by the code
+that trains them: :func:`code_fingerprint` hashes every source file the experiment's module
+imports within ``tabular`` and ``deep`` (:func:`code_files`: the static import closure,
+imports inside functions included), and ``code.json`` stores it beside the records. When the
+stored fingerprint differs from the code's (or is missing, beside existing records),
+:func:`validate` removes the records and trains again; :func:`stale_records` says so without
+touching anything (the ledger's measured claims use it for the committed full profile).
 """
 
 from __future__ import annotations
 
+import ast
 import csv
+import hashlib
 import io
 import json
 import os
@@ -20,20 +31,30 @@ from typing import Any
 
 from tabular.sweep import canonical_json, run_sweep, write_atomic
 
+from . import EXPERIMENT_MODULES
 from .base import PROFILES, get
 
-__all__ = ["ValidationResult", "default_out", "validate", "rows_csv"]
+__all__ = ["ValidationResult", "Staleness", "code_files", "code_fingerprint", "default_out",
+           "stale_records", "validate", "rows_csv", "CODE_FILE"]  # fmt: skip
+
+#: The file beside ``records/`` holding the fingerprint of the code that produced them.
+CODE_FILE = "code.json"
+#: The packages whose sources an experiment's records depend on (the layers below the ledger).
+CODE_PACKAGES = ("tabular", "deep")
+_ROOT = Path(__file__).resolve().parents[2]
 
 
 @dataclass(frozen=True, eq=False)
 class ValidationResult:
-    """The summary (measured quantities and verdicts), the records, and what was run."""
+    """The summary (measured quantities and verdicts), the records, what was run, and how many
+    stored records were removed because another version of the code had produced them."""
 
     summary: dict[str, Any]
     records: list[dict[str, Any]]
     ran: int
     loaded: int
     out: Path | None
+    removed: int = 0
 
 
 #: Environment variable naming the results directory (default ``results``, relative to the
@@ -44,6 +65,113 @@ RESULTS_ENV = "SIMLEMMA_RESULTS"
 def default_out(name: str, profile: str) -> Path:
     """``$SIMLEMMA_RESULTS/validate/<name>/<profile>`` (``results/validate/...`` by default)."""
     return Path(os.environ.get(RESULTS_ENV) or "results") / "validate" / name / profile
+
+
+def _module_path(module: str) -> Path | None:
+    base = _ROOT.joinpath(*module.split("."))
+    for path in (base / "__init__.py", base.with_suffix(".py")):
+        if path.is_file():
+            return path
+    return None
+
+
+def _imports(path: Path, module: str) -> list[str]:
+    """Every module an ``import`` in ``path`` (module ``module``) may load, relative ones
+    resolved; ``from a import b`` gives ``a`` and ``a.b`` (``b`` may be a submodule)."""
+    package = module if path.name == "__init__.py" else module.rpartition(".")[0]
+    out: list[str] = []
+    for node in ast.walk(ast.parse(path.read_text(), filename=str(path))):
+        if isinstance(node, ast.Import):
+            out += [alias.name for alias in node.names]
+        elif isinstance(node, ast.ImportFrom):
+            if node.level:
+                parts = package.split(".")
+                parts = parts[: len(parts) - (node.level - 1)]
+                base = ".".join(parts + ([node.module] if node.module else []))
+            else:
+                base = node.module or ""
+            out.append(base)
+            out += [f"{base}.{alias.name}" for alias in node.names if alias.name != "*"]
+    return out
+
+
+def code_files(name: str) -> list[str]:
+    """The source files (relative to the repository) that experiment ``name``'s records
+    depend on: its module and everything it imports within :data:`CODE_PACKAGES`, directly or
+    not, imports inside functions included, with the ``__init__.py`` of every package on the
+    way (they run on import). Sorted."""
+    if name not in EXPERIMENT_MODULES:
+        raise ValueError(f"experiment name = {name!r} is not one of {sorted(EXPERIMENT_MODULES)}")
+    todo = [f"deep.validate.{EXPERIMENT_MODULES[name]}"]
+    seen: set[str] = set()
+    files: set[Path] = set()
+    while todo:
+        module = todo.pop()
+        if module in seen or module.split(".")[0] not in CODE_PACKAGES:
+            continue
+        seen.add(module)
+        path = _module_path(module)
+        if path is None:
+            continue  # a name imported from a module, not a module
+        files.add(path)
+        parts = module.split(".")
+        todo += [".".join(parts[:i]) for i in range(1, len(parts))]
+        todo += _imports(path, module)
+    return sorted(str(p.relative_to(_ROOT)) for p in files)
+
+
+def code_fingerprint(name: str) -> str:
+    """sha256 (16 hex digits) of the paths and contents of :func:`code_files` of ``name``."""
+    h = hashlib.sha256()
+    for rel in code_files(name):
+        h.update(rel.encode() + b"\0")
+        h.update((_ROOT / rel).read_bytes() + b"\0")
+    return h.hexdigest()[:16]
+
+
+@dataclass(frozen=True)
+class Staleness:
+    """Stored records that another version of the code produced: the fingerprint stored with
+    them (``None`` when none was stored), the current one, and how many records there are."""
+
+    stored: str | None
+    current: str
+    records: int
+
+    def describe(self, name: str, profile: str) -> str:
+        """One sentence for a user: what is stale and the command that refreshes it."""
+        old = (f"were produced by code {self.stored}" if self.stored is not None
+               else "carry no code fingerprint (written before records were keyed by code)")
+        flag = "" if profile == "quick" else f" --profile {profile}"
+        return (f"the {self.records} stored {name} records ({profile} profile) {old}, the "
+                f"training code is now {self.current}: rerun `simlemma validate {name}{flag}` "
+                "to refresh them")  # fmt: skip
+
+
+def _stored(out: Path) -> str | None:
+    try:
+        data = json.loads((out / CODE_FILE).read_text())
+    except (OSError, ValueError):
+        return None
+    value = data.get("fingerprint") if isinstance(data, dict) else None
+    return value if isinstance(value, str) else None
+
+
+def stale_records(name: str, out: str | os.PathLike[str]) -> Staleness | None:
+    """``None`` when the records in ``out`` (if any) were produced by the current code of
+    experiment ``name``; otherwise what is stale. Reads only."""
+    out = Path(out)
+    n = len(list((out / "records").glob("*.json"))) if (out / "records").is_dir() else 0
+    current = code_fingerprint(name)
+    stored = _stored(out)
+    if n == 0 or stored == current:
+        return None
+    return Staleness(stored, current, n)
+
+
+def _code_record(name: str) -> str:
+    return canonical_json({"experiment": name, "fingerprint": code_fingerprint(name),
+                           "files": code_files(name)})  # fmt: skip
 
 
 def rows_csv(rows: list[dict[str, Any]]) -> str:
@@ -73,7 +201,9 @@ def validate(
 ) -> ValidationResult:
     """Run experiment ``name`` under ``profile`` with ``seeds`` seeds (default: the
     experiment's for the profile); with ``write`` (default), records, summary and CSV go to
-    ``out`` (default :func:`default_out`), and finished records there are reused."""
+    ``out`` (default :func:`default_out`), and finished records there are reused when the
+    code that produced them is the current code (:func:`stale_records`); records of other code
+    are removed and computed again."""
     exp = get(name)
     if profile not in PROFILES:
         raise ValueError(f"profile = {profile!r} is not one of {list(PROFILES)}")
@@ -85,6 +215,16 @@ def validate(
     out_dir = (Path(out) if out is not None else default_out(name, profile)) if write else None
     if out_dir is not None and out_dir.exists() and not out_dir.is_dir():
         raise ValueError(f"out = {str(out_dir)!r} exists and is not a directory")
+    removed = 0
+    if out_dir is not None:
+        stale = stale_records(name, out_dir)
+        if stale is not None:  # another version of the training code: these are not ours
+            for p in sorted((out_dir / "records").glob("*.json")):
+                p.unlink()
+                removed += 1
+        out_dir.mkdir(parents=True, exist_ok=True)
+        if stale is not None or _stored(out_dir) != code_fingerprint(name):
+            write_atomic(out_dir / CODE_FILE, _code_record(name))
     tasks = [(c["id"], c) for c in configs]
     outcome = run_sweep(exp.run, tasks, out=None if out_dir is None else out_dir / "records",
                         jobs=jobs, backend=backend, scheduler=scheduler, client=client,
@@ -106,4 +246,4 @@ def validate(
         write_atomic(out_dir / "summary.json", canonical_json(summary))
         write_atomic(out_dir / f"{exp.name}.csv", rows_csv(exp.rows(outcome.records)))
     return ValidationResult(summary=summary, records=outcome.records, ran=outcome.ran,
-                            loaded=outcome.loaded, out=out_dir)  # fmt: skip
+                            loaded=outcome.loaded, out=out_dir, removed=removed)  # fmt: skip

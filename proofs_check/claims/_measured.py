@@ -7,6 +7,13 @@ The records live in the experiment's default directory (``$SIMLEMMA_RESULTS/vali
 training again, and a killed one resumes. Several checks of one experiment share one
 computation: the first takes a lock on the directory, the others wait and load its records.
 Without torch, a measured claim is "not checkable here".
+
+Records are keyed by the training code too (:func:`deep.validate.runner.code_fingerprint`).
+The quick profile's records (git-ignored) are recomputed when the code changed. The full
+profile's records are committed: a ``simlemma check`` never rewrites them, so when they were
+produced by other code the claim is "not checkable here", with evidence that says which code
+produced them, which code is current, and the command that refreshes them; it neither
+retrains nor reuses them.
 """
 
 from __future__ import annotations
@@ -35,12 +42,27 @@ def _locked(directory: Path):
             fcntl.flock(f, fcntl.LOCK_UN)
 
 
+#: Profiles whose records are computed by the ledger when missing or produced by other code
+#: (git-ignored); the records of the others are committed and only read.
+RECOMPUTED_PROFILES = ("quick",)
+
+
 def _summary(experiment: str, profile: str) -> dict[str, Any]:
     from deep.validate.runner import default_out, validate
 
     out = default_out(experiment, profile)
     with _locked(out):  # two local workers: the runs are independent, one torch thread each
         return validate(experiment, profile, out=out, jobs=min(2, os.cpu_count() or 1)).summary
+
+
+def _stale(experiment: str, profile: str) -> str | None:
+    """What is stale about the stored records of a committed profile (``None``: nothing)."""
+    if profile in RECOMPUTED_PROFILES:
+        return None
+    from deep.validate.runner import default_out, stale_records
+
+    stale = stale_records(experiment, default_out(experiment, profile))
+    return None if stale is None else stale.describe(experiment, profile)
 
 
 def measured_evidence(
@@ -53,6 +75,11 @@ def measured_evidence(
         return Evidence(kind="measurement", passed=True,
                         summary="needs torch (pip install -e '.[deep]'): not measured here",
                         details={"reproduced": None, "experiment": experiment})  # fmt: skip
+    stale = _stale(experiment, profile.name)
+    if stale is not None:  # committed records of other code: neither retrain nor reuse them
+        return Evidence(kind="measurement", passed=True, summary=f"not measured: {stale}",
+                        details={"reproduced": None, "experiment": experiment,
+                                 "profile": profile.name, "stale": stale})  # fmt: skip
     summary = _summary(experiment, profile.name)
     chosen = [v for v in summary["verdicts"] if select(v)]
     if not chosen:

@@ -81,8 +81,11 @@ def options_bound() -> Proof:
               "||M^t||_1 >= b^t by Eq. 4.10's induction with b = gamma - (|S| - 1) eps_T in "
               "place of 1 - eps_T/2; b < 0 when (|S| - 1) eps_T > gamma, and then the step "
               "fails (an even power of b is positive while the overlap can be 0)",
-              (*dom, *ind, premise(M >= bt, "induction hypothesis"),
-               L.lemma_hyp("power_range", bn == b * bt, "b^(t+1) = b b^t")),
+              (*dom, *ind, definition(bt == b, "at t = 1: b^1 = b"),
+               domain(z3.And(M <= g, Mn <= g * g), "an overlap is at most the mass of the "
+                      "rows (gamma^t at step t)"),
+               premise(M >= bt, "induction hypothesis at t = 1"),
+               L.lemma_hyp("power_range", bn == b * bt, "b^2 = b b")),
               Mn >= bn, expect="sat", variables=_V)
     s7 = Step("07-corrected-induction", "the corrected step: ||M^t||_1 >= max(0, b)^t",
               (*dom, *ind, definition(bp == zmax(b, 0), "max(0, b)"),

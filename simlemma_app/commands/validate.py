@@ -109,8 +109,11 @@ def cmd_validate(args: argparse.Namespace) -> int:
 
         path = write_validation_figure(args.name, res.out)
         print(f"figure written to {path}")
-    print(f"{res.ran} run(s) computed, {res.loaded} loaded; records, summary.json and "
-          f"{args.name}.csv in {out}/")  # fmt: skip
+    if res.removed:
+        print(f"{res.removed} stored record(s) were produced by other training code: removed "
+              "and computed again")  # fmt: skip
+    print(f"{res.ran} run(s) computed, {res.loaded} loaded; records, code.json, summary.json "
+          f"and {args.name}.csv in {out}/")  # fmt: skip
     return 0
 
 

@@ -1,0 +1,153 @@
+"""Stored validation records are keyed by the training code as well as the configuration
+(deep.validate.runner.code_fingerprint): a change in the code recomputes the quick profile's
+records, and makes the committed full profile's measured claims say that their records are
+stale instead of retraining or silently reusing them."""
+
+from __future__ import annotations
+
+import json
+import shutil
+from pathlib import Path
+
+import pytest
+
+pytest.importorskip("torch")
+
+from deep.validate import base, runner  # noqa: E402
+from proofs_check.claims import _measured  # noqa: E402
+from proofs_check.ledger import PROFILES, Status  # noqa: E402
+from proofs_check.runner import run_ledger  # noqa: E402
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+def test_the_fingerprint_covers_what_the_experiment_imports_and_nothing_else():
+    files = runner.code_files("fitted-q")
+    for f in ("deep/validate/fitted_q.py", "deep/validate/base.py", "deep/targets.py",
+              "deep/dqn.py", "deep/nets.py", "deep/novelty/exact_counts.py",
+              "tabular/rules.py", "tabular/backups.py", "deep/__init__.py",
+              "deep/novelty/__init__.py"):  # fmt: skip
+        assert f in files, f
+    for f in ("deep/validate/cfn_counts.py", "deep/validate/runner.py"):
+        assert f not in files, f
+    assert all(f.startswith(("deep/", "tabular/")) for f in files)
+    assert files == sorted(files)
+    assert runner.code_fingerprint("fitted-q") == runner.code_fingerprint("fitted-q")
+    with pytest.raises(ValueError, match="experiment name = 'nope'"):
+        runner.code_files("nope")
+
+
+def test_a_change_in_the_training_code_changes_the_fingerprint(tmp_path, monkeypatch):
+    for pkg in ("deep", "tabular"):
+        shutil.copytree(ROOT / pkg, tmp_path / pkg,
+                        ignore=shutil.ignore_patterns("__pycache__"))  # fmt: skip
+    monkeypatch.setattr(runner, "_ROOT", tmp_path)
+    before = {n: runner.code_fingerprint(n) for n in ("fitted-q", "cfn-counts")}
+    dqn = tmp_path / "deep" / "dqn.py"
+    dqn.write_text(dqn.read_text().replace("next_obs)", "next_obs )", 1))
+    assert runner.code_fingerprint("fitted-q") != before["fitted-q"]
+    assert runner.code_fingerprint("cfn-counts") != before["cfn-counts"]  # imports deep.dqn
+    after = runner.code_fingerprint("fitted-q")
+    other = tmp_path / "deep" / "validate" / "cfn_counts.py"
+    other.write_text(other.read_text() + "\n# another experiment's module\n")
+    assert runner.code_fingerprint("fitted-q") == after
+
+
+@pytest.fixture
+def fake(monkeypatch):
+    """A two-run experiment registered as ``fitted-q`` whose code fingerprint the test sets."""
+    calls = []
+
+    def run(config):
+        calls.append(config["id"])
+        return {"config": config, "value": config["seed"]}
+
+    exp = base.Experiment(
+        name="fitted-q", title="fake", claim="c", criterion="k", fairness="f",
+        configs=lambda profile, seeds: [{"id": f"r{s}", "seed": s} for s in range(2)],
+        run=run, summarize=lambda records, profile: {"measured": {}, "verdicts": []},
+        rows=lambda records: [{"id": r["config"]["id"]} for r in records],
+    )  # fmt: skip
+    monkeypatch.setattr(runner, "get", lambda name: exp)
+    code = {"fp": "a" * 16}
+    monkeypatch.setattr(runner, "code_fingerprint", lambda name: code["fp"])
+    return calls, code
+
+
+def test_quick_records_of_other_code_are_recomputed(fake, tmp_path):
+    calls, code = fake
+    out = tmp_path / "quick"
+    first = runner.validate("fitted-q", "quick", out=out)
+    assert (first.ran, first.loaded, first.removed) == (2, 0, 0)
+    assert json.loads((out / runner.CODE_FILE).read_text())["fingerprint"] == "a" * 16
+    again = runner.validate("fitted-q", "quick", out=out)  # same code: reused
+    assert (again.ran, again.loaded) == (0, 2) and calls == ["r0", "r1"]
+    code["fp"] = "b" * 16  # the training code changed
+    assert runner.stale_records("fitted-q", out) == runner.Staleness("a" * 16, "b" * 16, 2)
+    third = runner.validate("fitted-q", "quick", out=out)
+    assert (third.ran, third.loaded, third.removed) == (2, 0, 2)
+    assert calls == ["r0", "r1", "r0", "r1"]
+    assert json.loads((out / runner.CODE_FILE).read_text())["fingerprint"] == "b" * 16
+    assert runner.stale_records("fitted-q", out) is None
+
+
+def test_records_without_a_fingerprint_are_stale(fake, tmp_path):
+    out = tmp_path / "old"
+    runner.validate("fitted-q", "quick", out=out)
+    (out / runner.CODE_FILE).unlink()
+    stale = runner.stale_records("fitted-q", out)
+    assert stale == runner.Staleness(None, "a" * 16, 2)
+    assert "carry no code fingerprint" in stale.describe("fitted-q", "full")
+
+
+def _full_records(tmp_path, monkeypatch, stored: str | None) -> Path:
+    monkeypatch.setenv("SIMLEMMA_RESULTS", str(tmp_path))
+    out = runner.default_out("fitted-q", "full")
+    (out / "records").mkdir(parents=True)
+    (out / "records" / "r0.json").write_text('{"config": {"id": "r0"}}\n')
+    if stored is not None:
+        (out / runner.CODE_FILE).write_text(json.dumps({"fingerprint": stored}))
+    return out
+
+
+@pytest.mark.parametrize("stored", ["0123456789abcdef", None])
+def test_a_full_measured_claim_says_its_records_are_stale(tmp_path, monkeypatch, stored):
+    out = _full_records(tmp_path, monkeypatch, stored)
+    before = {p: p.read_bytes() for p in out.rglob("*") if p.is_file()}
+
+    def no_training(*args, **kwargs):
+        raise AssertionError("a stale full profile must not be retrained or reloaded")
+
+    monkeypatch.setattr(_measured, "_summary", no_training)
+    ev = _measured.measured_evidence("fitted-q", PROFILES["full"], lambda v: True)
+    current = runner.code_fingerprint("fitted-q")
+    assert ev.details["reproduced"] is None and ev.passed
+    assert current in ev.summary
+    assert "rerun `simlemma validate fitted-q --profile full` to refresh" in ev.summary
+    if stored is None:
+        assert "carry no code fingerprint" in ev.summary
+    else:
+        assert f"were produced by code {stored}, the training code is now {current}" in (
+            ev.summary
+        )
+    assert {p: p.read_bytes() for p in out.rglob("*") if p.is_file()} == before
+    # the ledger reports it as not checkable here, and the run still succeeds
+    res = run_ledger("full", only=["fitted-q-plain"])
+    (claim,) = res.claims
+    assert claim.status == Status.NOT_CHECKABLE.value and claim.ok
+    assert {p: p.read_bytes() for p in out.rglob("*") if p.is_file()} == before
+
+
+def test_full_records_of_the_current_code_are_read(tmp_path, monkeypatch):
+    _full_records(tmp_path, monkeypatch, runner.code_fingerprint("fitted-q"))
+    verdict = {"claim": "x", "verdict": base.REPRODUCED, "passed": True, "numbers": {"d": 0.01}}
+    seen = []
+
+    def summary(experiment, profile):
+        seen.append((experiment, profile))
+        return {"verdicts": [verdict], "profile": profile, "seeds": 3, "runs": 1}
+
+    monkeypatch.setattr(_measured, "_summary", summary)
+    ev = _measured.measured_evidence("fitted-q", PROFILES["full"], lambda v: True)
+    assert seen == [("fitted-q", "full")] and ev.details["reproduced"] is True
+    assert "stale" not in ev.details
