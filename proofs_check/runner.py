@@ -11,7 +11,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from tabular.sweep import write_atomic
+from tabular.sweep import ignore_interrupts, write_atomic
 
 from .equations import Coverage, coverage
 from .ledger import (
@@ -264,7 +264,9 @@ def run_ledger(
                     "backend='dask' needs an active dask.distributed Client (create one, or "
                     "pass --scheduler ADDRESS to simlemma check)"
                 ) from exc
-        with parallel_backend(backend, n_jobs=jobs):
+        # local workers ignore SIGINT: a Ctrl-C stops this process, which shuts them down
+        extra = {"initializer": ignore_interrupts} if backend == "loky" else {}
+        with parallel_backend(backend, n_jobs=jobs, **extra):
             results = Parallel(verbose=0)(
                 delayed(_stored_check)(cid, name, prof, store_dir) for cid, name in tasks
             )

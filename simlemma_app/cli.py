@@ -8,12 +8,16 @@ a usage error: a message naming the argument and value on standard error, exit s
 from __future__ import annotations
 
 import argparse
+import difflib
+import errno
 import importlib
 import importlib.util
 import itertools
 import json
 import math
 import os
+import re
+import signal
 import sys
 import warnings
 from collections.abc import Callable, Sequence
@@ -70,11 +74,56 @@ def _check_creatable(path: Path, shown: str) -> None:
             return
 
 
+#: The outputs this invocation chose (path -> option), registered by :func:`output_dir` and
+#: :func:`output_file`, and the directories it may create for them: a write that fails is
+#: reported with its option, and a failed or interrupted run removes what it created and left
+#: empty (:func:`_remove_created`).
+_OUTPUTS: dict[Path, str] = {}
+_CREATED: list[Path] = []
+
+
+def _register(p: Path, option: str, is_dir: bool) -> None:
+    _OUTPUTS[p.absolute()] = option
+    first = None  # the highest directory that does not exist yet
+    for d in ([p] if is_dir else []) + list(p.parents):
+        if d.exists():
+            break
+        first = d
+    if first is not None and first.absolute() not in _CREATED:
+        _CREATED.append(first.absolute())
+
+
+def _remove_created() -> None:
+    """Remove the directories this run created (under its outputs) that hold no file."""
+    for top in _CREATED:
+        if not top.is_dir():
+            continue
+        for d, _dirs, _files in sorted(os.walk(top, topdown=False), reverse=True):
+            try:
+                os.rmdir(d)  # only an empty directory goes
+            except OSError:
+                pass
+
+
+def _option_of(filename: str | None) -> tuple[str, Path] | None:
+    """The registered output (option, path) that ``filename`` is, or lies under."""
+    if not filename:
+        return None
+    f = Path(filename).absolute()
+    best = None
+    for path, option in _OUTPUTS.items():
+        if f == path or path in f.parents:
+            if best is None or len(str(path)) > len(str(best[1])):
+                best = (option, path)
+    return best
+
+
 def output_dir(path: str | os.PathLike[str], option: str) -> Path:
     """Check, before any computation, that ``path`` (the value of ``option``) is a writable
     directory or can be created as one; raises :class:`UsageError` naming both otherwise.
 
-    ``output_dir(args.out, "--out")`` returns ``Path(args.out)``; nothing is created.
+    ``output_dir(args.out, "--out")`` returns ``Path(args.out)``; nothing is created. The path
+    is registered, so that a write under it that fails later names ``option``.
     """
     p = Path(path)
     shown = f"{option} {str(path)!r}"
@@ -85,6 +134,7 @@ def output_dir(path: str | os.PathLike[str], option: str) -> Path:
             raise UsageError(f"{shown}: directory is not writable")
     else:
         _check_creatable(p, shown)
+    _register(p, option, is_dir=True)
     return p
 
 
@@ -101,6 +151,7 @@ def output_file(path: str | os.PathLike[str], option: str) -> Path:
             raise UsageError(f"{shown}: directory {str(p.parent)!r} is not writable")
     else:
         _check_creatable(p, shown)
+    _register(p, option, is_dir=False)
     return p
 
 
@@ -139,12 +190,62 @@ def input_file(path: str | os.PathLike[str], label: str) -> Path:
     return p
 
 
+def _close(name: str, valid: Sequence[str]) -> str:
+    """``"; did you mean 'a', 'b'?"`` (at most three close matches), or ``""``."""
+    near = difflib.get_close_matches(name, list(valid), n=3, cutoff=0.5)
+    return f"; did you mean {', '.join(map(repr, near))}?" if near else ""
+
+
+def names_option(text: str | None, option: str, valid: Sequence[str], what: str,
+                 listing: str) -> list[str] | None:
+    """The names in the comma-separated value ``text`` of ``option`` (``None`` when it was not
+    given), each one of ``valid``. An empty value, an empty item or an unknown name is a
+    :class:`UsageError` of one short line: the culprit, up to three close matches and where the
+    valid names are listed (``listing``), never the whole list."""
+    if text is None:
+        return None
+    items = [t.strip() for t in text.split(",")]
+    if not any(items):
+        raise UsageError(f"{option} {text!r} names no {what} (see {listing})")
+    if not all(items):
+        raise UsageError(f"{option} {text!r} has an empty item: give {what}s separated by "
+                         "commas")
+    bad = [t for t in items if t not in valid]
+    if bad:
+        raise UsageError(f"{option}: unknown {what} {_clip(bad[0])!r}"
+                         + (f" (and {len(bad) - 1} more)" if len(bad) > 1 else "")
+                         + _close(bad[0], valid) + f" (see {listing})")
+    return items
+
+
+def _clip(text: str, limit: int = 60) -> str:
+    return text if len(text) <= limit else text[: limit - 3] + "..."
+
+
+def short_message(msg: str, limit: int = 400) -> str:
+    """A message for the terminal: one line, and a longer one keeps its head (what went wrong
+    and where) and its tail (the reason), never a dump of an input."""
+    msg = " ".join(str(msg).split())
+    if len(msg) <= limit:
+        return msg
+    return msg[: limit - 130] + " ... " + msg[-120:]
+
+
+_INVALID_CHOICE = re.compile(r"(argument [^:]+): invalid choice: '([^']*)' \(choose from (.*)\)")
+
+
 class _Parser(argparse.ArgumentParser):
     """argparse, reporting a usage error in one line (``simlemma CMD: error: ...``, exit 2)
-    instead of the usage block; ``--help`` still shows it. Sub-parsers are of this class too."""
+    instead of the usage block; ``--help`` still shows it. Sub-parsers are of this class too.
+    An invalid choice names up to three close matches, not every choice."""
 
     def error(self, message: str) -> NoReturn:
-        self.exit(2, f"{self.prog}: error: {message} (see {self.prog} --help)\n")
+        m = _INVALID_CHOICE.match(message)
+        if m:
+            choices = [c.strip().strip("'") for c in m.group(3).split(",")]
+            message = f"{m.group(1)}: invalid choice {_clip(m.group(2))!r}" + _close(
+                m.group(2), choices)
+        self.exit(2, f"{self.prog}: error: {short_message(message)} (see {self.prog} --help)\n")
 
 
 def _list(kind: Callable[[str], Any], label: str) -> Callable[[str], list[Any]]:
@@ -550,17 +651,8 @@ def cmd_figures(args: argparse.Namespace) -> int:
 
     from . import figures
 
-    only = None
-    if args.only is not None:
-        only = [s.strip() for s in args.only.split(",") if s.strip()]
-        unknown = [n for n in only if n not in figures.FIGURES]
-        if unknown or not only:
-            problem = (
-                f"unknown figure name(s) {', '.join(map(repr, unknown))}"
-                if unknown
-                else f"no figure name in {args.only!r}"
-            )
-            raise UsageError(f"--only: {problem}; valid names: {', '.join(figures.FIGURES)}")
+    only = names_option(args.only, "--only", list(figures.FIGURES), "figure name",
+                        "simlemma figures --help")
     output_dir(args.out, "--out")
     width = max(len(n) for n in (only or figures.FIGURES))
     start = time.perf_counter()
@@ -699,10 +791,32 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
+#: Exit status after an interrupt (128 + SIGINT, as a shell reports it).
+INTERRUPTED = 130
+
+
+def resume_note(args: argparse.Namespace, note: str) -> None:
+    """Say what an interrupt of this command leaves behind (a command that resumes names the
+    directory its finished work is kept in); :func:`main` prints it after ``interrupted``."""
+    args.interrupt_note = note
+
+
+def _interrupted(args: argparse.Namespace | None) -> int:
+    signal.signal(signal.SIGINT, signal.SIG_IGN)  # a second Ctrl-C cannot print a traceback
+    _remove_created()
+    name = "simlemma" if args is None else f"simlemma {args.command}"
+    note = getattr(args, "interrupt_note", None) or "nothing was written"
+    print(f"{name}: interrupted; {note}", file=sys.stderr)
+    return INTERRUPTED
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     """Entry point of the ``simlemma`` console script; returns the exit status."""
-    parser = build_parser()
-    args = parser.parse_args(argv)
+    try:
+        parser = build_parser()
+        args = parser.parse_args(argv)
+    except KeyboardInterrupt:
+        return _interrupted(None)
     # loky restarts a worker whose memory grew past its leak threshold (a worker that imported
     # torch for a measured claim does) after the worker finished its task, and warns; no job is
     # lost or repeated, so the warning is noise to a user of the command.
@@ -711,18 +825,42 @@ def main(argv: Sequence[str] | None = None) -> int:
     )
     try:
         return int(args.func(args))
+    except KeyboardInterrupt:
+        return _interrupted(args)
     except BrokenPipeError:  # the reader went away (`simlemma bounds ... | head`): not an error
         devnull = os.open(os.devnull, os.O_WRONLY)
         os.dup2(devnull, sys.stdout.fileno())  # so the final flush at exit cannot fail again
         return 0
     except (UsageError, ValueError, TypeError, KeyError) as exc:
+        _remove_created()
         msg = exc.args[0] if exc.args else str(exc)
-        print(f"simlemma {args.command}: error: {msg}", file=sys.stderr)
+        print(f"simlemma {args.command}: error: {short_message(msg)}", file=sys.stderr)
         return 2
     except OSError as exc:  # a path that cannot be read or written: the user's input
-        where = f": {exc.filename!r}" if getattr(exc, "filename", None) else ""
-        print(f"simlemma {args.command}: error: {exc.strerror or exc}{where}", file=sys.stderr)
+        _remove_created()
+        print(f"simlemma {args.command}: error: {_os_error_text(exc)}", file=sys.stderr)
         return 2
+    finally:
+        _OUTPUTS.clear()
+        _CREATED.clear()
+
+
+#: errno values of a write that failed because of where it writes (full, read-only, denied)
+_WRITE_ERRNOS = {errno.ENOSPC, errno.EDQUOT, errno.EROFS, errno.EACCES, errno.EPERM,
+                 errno.EFBIG}
+
+
+def _os_error_text(exc: OSError) -> str:
+    """One line for an OSError: for a failed write under an output the user chose, the file
+    and the option that chose it; otherwise the reason and the file."""
+    filename = getattr(exc, "filename", None)
+    reason = exc.strerror or str(exc)
+    chosen = _option_of(filename)
+    if chosen is not None and exc.errno in _WRITE_ERRNOS:
+        option, path = chosen
+        return (f"cannot write {str(filename)!r} ({option} {str(path)!r}): {reason}; nothing "
+                "half-written was left")
+    return f"{reason}: {str(filename)!r}" if filename else reason
 
 
 if __name__ == "__main__":  # pragma: no cover

@@ -24,15 +24,15 @@ import os
 import re
 import shutil
 import subprocess
-import tempfile
 import unicodedata
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass
 from fnmatch import fnmatchcase
 from pathlib import Path
 
-from proofs_check.report import evidence_line, write_claims_md
+from proofs_check.report import evidence_line
 from proofs_check.runner import ClaimResult, LedgerResult
+from tabular.sweep import atomic_target
 
 __all__ = [
     "FIGURE_RULES",
@@ -755,20 +755,6 @@ class PaperFiles:
     pdf: Path | None = None
 
 
-def _write_atomic(path: Path, text: str) -> Path:
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
-    try:
-        with os.fdopen(fd, "w", encoding="utf-8", newline="\n") as f:
-            f.write(text)
-        os.chmod(tmp, 0o644)
-        os.replace(tmp, path)
-    except BaseException:
-        Path(tmp).unlink(missing_ok=True)
-        raise
-    return path
-
-
 def write_paper(
     res: LedgerResult,
     out_dir: str | os.PathLike[str] = "paper",
@@ -776,14 +762,24 @@ def write_paper(
 ) -> PaperFiles:
     """Write ``report.md``, ``report.tex``, ``claims.md`` and the proof certificates
     (``proofs/``) into ``out_dir`` (atomically)."""
+    from contextlib import ExitStack
+
+    from proofs_check.proofs.export import export
+    from proofs_check.report import claims_markdown
+
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
-    md = _write_atomic(out / "report.md", report_markdown(res, figures_dir, out))
-    tex = _write_atomic(out / "report.tex", report_latex(res, figures_dir, out))
-    claims = write_claims_md(res, out / "claims.md")
-    from proofs_check.proofs.export import export
-
-    export(res, out / "proofs")  # the certificates claims.md points to
+    md, tex, claims = out / "report.md", out / "report.tex", out / "claims.md"
+    texts = {md: report_markdown(res, figures_dir, out), tex: report_latex(res, figures_dir, out),
+             claims: claims_markdown(res)}
+    export(res, out / "proofs")  # first: the certificates claims.md points to
+    # all three or none: every text is written to its temporary file first, and only when
+    # all are written do they replace the old files (a full disk leaves the old set intact)
+    with ExitStack() as stack:
+        for path, text in texts.items():
+            tmp = stack.enter_context(atomic_target(path))
+            with open(tmp, "w", encoding="utf-8", newline="\n") as f:
+                f.write(text)
     return PaperFiles(md, tex, claims)
 
 

@@ -26,13 +26,18 @@ from __future__ import annotations
 
 import json
 import os
+import signal
 import tempfile
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Iterator, Sequence
+from contextlib import contextmanager
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-__all__ = ["BACKENDS", "SweepOutcome", "canonical_json", "run_sweep", "write_atomic"]
+__all__ = [
+    "BACKENDS", "SweepOutcome", "atomic_target", "canonical_json", "ignore_interrupts",
+    "make_dirs",
+    "remove_empty", "run_sweep", "write_atomic"]
 
 BACKENDS = ("loky", "dask")
 
@@ -42,24 +47,36 @@ def canonical_json(data: Any) -> str:
     return json.dumps(data, indent=1, sort_keys=True, allow_nan=True) + "\n"
 
 
-def write_atomic(path: str | os.PathLike[str], text: str) -> None:
-    """Write ``text`` to ``path`` atomically (temporary file beside it, fsync, ``os.replace``);
-    the file gets the mode ``0o666`` minus the user's umask, as ``open`` would give it."""
+@contextmanager
+def atomic_target(path: str | os.PathLike[str]) -> Iterator[str]:
+    """A temporary file name beside ``path`` to write to; on success it becomes ``path``
+    (``os.replace``: readers see the old file or the new one, never a part), with the mode
+    ``0o666`` minus the user's umask, as ``open`` would give it. On any failure the temporary
+    file is removed, and an ``OSError`` that names no file (a full disk while writing) is
+    raised again naming ``path``."""
     path = Path(path)
     fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
+    os.close(fd)
     try:
-        with os.fdopen(fd, "w") as f:
-            f.write(text)
-            f.flush()
-            os.fsync(f.fileno())
+        yield tmp
         umask = os.umask(0)
         os.umask(umask)
         os.chmod(tmp, 0o666 & ~umask)
         os.replace(tmp, path)
-    except BaseException:
+    except BaseException as exc:
         if os.path.exists(tmp):
             os.unlink(tmp)
+        if isinstance(exc, OSError) and (not exc.filename or exc.filename == tmp):
+            raise OSError(exc.errno, exc.strerror or str(exc), str(path)) from exc
         raise
+
+
+def write_atomic(path: str | os.PathLike[str], text: str) -> None:
+    """Write ``text`` to ``path`` atomically (:func:`atomic_target`, with an fsync)."""
+    with atomic_target(path) as tmp, open(tmp, "w", encoding="utf-8", newline="\n") as f:
+        f.write(text)
+        f.flush()
+        os.fsync(f.fileno())
 
 
 @dataclass(frozen=True, eq=False)
@@ -110,6 +127,13 @@ def _load(path: Path, config: dict[str, Any], config_key: str) -> dict[str, Any]
             "another output directory or delete it"
         )
     return record
+
+
+def ignore_interrupts() -> None:
+    """Initializer of local worker processes: they ignore SIGINT, so a Ctrl-C (which a terminal
+    sends to the whole process group) interrupts only the process that started them, which
+    then shuts them down; a worker never prints a traceback of its own."""
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
 
 
 def _dask_client(client: Any, scheduler: str | None) -> tuple[Any, bool]:
@@ -174,11 +198,41 @@ def run_sweep(
     if backend == "loky" and (scheduler is not None or client is not None):
         raise ValueError("scheduler and client need backend='dask'")
     out_dir = None if out is None else Path(out)
+    made: list[Path] = []
     if out_dir is not None:
         if out_dir.exists() and not out_dir.is_dir():
             raise ValueError(f"out = {str(out_dir)!r} exists and is not a directory")
-        out_dir.mkdir(parents=True, exist_ok=True)
+        made = make_dirs(out_dir)
+    try:
+        return _sweep(fn, tasks, out_dir, jobs, backend, scheduler, client, progress, config_key)
+    except BaseException:  # interrupted or failed: no empty directory is left behind
+        remove_empty(made)
+        raise
 
+
+def make_dirs(path: Path) -> list[Path]:
+    """``path.mkdir(parents=True, exist_ok=True)``, returning the directories it created
+    (deepest first), so that a failed run can remove them again (:func:`remove_empty`)."""
+    made = []
+    p = Path(path)
+    while not p.exists():
+        made.append(p)
+        p = p.parent
+    Path(path).mkdir(parents=True, exist_ok=True)
+    return made
+
+
+def remove_empty(made: Sequence[Path]) -> None:
+    """Remove the directories of :func:`make_dirs` that are still empty (deepest first)."""
+    for d in made:
+        try:
+            d.rmdir()
+        except OSError:
+            return  # not empty (finished work is kept), or gone
+
+
+def _sweep(fn, tasks, out_dir, jobs, backend, scheduler, client, progress, config_key):
+    """The body of :func:`run_sweep`, after its checks (trusted arguments)."""
     records: dict[str, dict[str, Any]] = {}
     todo: list[tuple[str, dict[str, Any]]] = []
     for name, config in tasks:
@@ -210,10 +264,15 @@ def run_sweep(
             from dask.distributed import as_completed
 
             c, owned = _dask_client(client, scheduler)
+            futures: dict[Any, str] = {}
             try:
                 futures = {c.submit(fn, config, pure=False): name for name, config in todo}
                 for fut in as_completed(list(futures)):
                     finish(futures[fut], fut.result())
+            except BaseException:  # an interrupt or a failed run: nothing left running
+                if futures:
+                    c.cancel(list(futures))
+                raise
             finally:
                 if owned:
                     c.close()
@@ -221,13 +280,14 @@ def run_sweep(
             for name, config in todo:
                 finish(name, fn(config))
         else:
-            from joblib import Parallel, delayed
+            from joblib import Parallel, delayed, parallel_config
 
-            results = Parallel(n_jobs=jobs, return_as="generator_unordered")(
-                delayed(_named)(fn, name, config) for name, config in todo
-            )
-            for name, record in results:
-                finish(name, record)
+            with parallel_config(backend="loky", initializer=ignore_interrupts):
+                results = Parallel(n_jobs=jobs, return_as="generator_unordered")(
+                    delayed(_named)(fn, name, config) for name, config in todo
+                )
+                for name, record in results:
+                    finish(name, record)
     return SweepOutcome(records=[records[n] for n, _ in tasks], ran=len(todo), loaded=loaded,
                         timings=timings)
 

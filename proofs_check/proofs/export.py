@@ -14,11 +14,12 @@ from __future__ import annotations
 import hashlib
 import json
 import os
+from contextlib import ExitStack
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-from tabular.sweep import write_atomic
+from tabular.sweep import atomic_target
 
 from .core import verify_file
 from .registry import CLAIM_PROOFS, build
@@ -66,7 +67,9 @@ def _proof_results(res) -> dict[str, dict[str, Any]]:
 
 def export(res, out_dir: str | os.PathLike[str]) -> list[Path]:
     """Write the certificates of every proof discharged in ledger run ``res``; returns the
-    files written. The manifest keeps the entries of proofs not in this run."""
+    files written. The manifest keeps the entries of proofs not in this run. All or nothing:
+    every changed file is written to a temporary file first and they replace the old ones only
+    when all are written (a full disk leaves the old certificates and manifest as they were)."""
     out = Path(out_dir)
     results = _proof_results(res)
     if not results:
@@ -78,14 +81,13 @@ def export(res, out_dir: str | os.PathLike[str]) -> list[Path]:
             manifest = json.loads(man_path.read_text())
         except ValueError:
             manifest = {"proofs": {}}
-    written: list[Path] = []
+    texts: dict[Path, str] = {}
+    stale: list[Path] = []
     for name in sorted(results):
         r = results[name]
         proof = build(name)
         by_name = {s["name"]: s for s in r["steps"]}
         d = out / name
-        d.mkdir(parents=True, exist_ok=True)
-        keep = set()
         entries = []
         for step in proof.steps:
             rec = by_name[step.name]
@@ -95,28 +97,30 @@ def export(res, out_dir: str | os.PathLike[str]) -> list[Path]:
                 raise RuntimeError(
                     f"certificate {name}/{step.filename} does not match the text that was "
                     "solved (the proof changed during the run); rerun simlemma check")
-            path = d / step.filename
-            if not path.is_file() or path.read_text() != text:
-                write_atomic(path, text)
-            written.append(path)
-            keep.add(step.filename)
+            texts[d / step.filename] = text
             entries.append({"file": f"{name}/{step.filename}", "step": step.name,
                             "tool": rec["tool"], "expect": rec["expect"],
                             "expected_answer": _expected(rec), "answer": rec["answer"],
                             "sha256": sha})
-        for old in d.iterdir():
-            if old.is_file() and old.name not in keep:
-                old.unlink()
+        if d.is_dir():
+            stale += [f for f in d.iterdir() if f.is_file() and f not in texts]
         manifest["proofs"][name] = {"title": r["title"], "proved": r["proved"],
                                     "claims": list(CLAIM_PROOFS.get(name, ())),
                                     "steps": entries}
     manifest["proofs"] = dict(sorted(manifest["proofs"].items()))
-    out.mkdir(parents=True, exist_ok=True)
-    write_atomic(man_path, json.dumps(manifest, indent=1, sort_keys=True) + "\n")
-    readme = out / "README.md"
-    if not readme.is_file() or readme.read_text() != _README:
-        write_atomic(readme, _README)
-    return written
+    texts[man_path] = json.dumps(manifest, indent=1, sort_keys=True) + "\n"
+    texts[out / "README.md"] = _README
+    changed = {p: t for p, t in texts.items() if not p.is_file() or p.read_text() != t}
+    for p in changed:
+        p.parent.mkdir(parents=True, exist_ok=True)
+    with ExitStack() as stack:
+        for p, t in changed.items():
+            with open(stack.enter_context(atomic_target(p)), "w", encoding="utf-8",
+                      newline="\n") as f:
+                f.write(t)
+    for f in stale:
+        f.unlink()
+    return [p for p in texts if p.parent != out]
 
 
 @dataclass(frozen=True)

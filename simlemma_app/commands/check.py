@@ -36,7 +36,9 @@ def register(sub: argparse._SubParsersAction) -> None:
         "stored (the first run trains them, 4-5 minutes); full: many more instances, about "
         "3 min with --jobs 2",
     )
-    p.add_argument("--only", help="comma-separated claim ids")
+    p.add_argument("--only", help="comma-separated claim ids (see --list)")
+    p.add_argument("--list", action="store_true", help="list every claim id and its thesis "
+                   "reference, then exit")
     p.add_argument("--jobs", type=int, default=1, help="parallel workers (joblib)")
     p.add_argument(
         "--backend",
@@ -111,7 +113,7 @@ def run(args: argparse.Namespace) -> int:
     from proofs_check.runner import default_store, run_ledger
     from tabular.sweep import write_atomic
 
-    from ..cli import UsageError, output_dir, output_file
+    from ..cli import UsageError, names_option, output_dir, output_file, resume_note
 
     if args.verify_proofs:
         if args.only or args.json or args.store:
@@ -120,14 +122,11 @@ def run(args: argparse.Namespace) -> int:
     if args.proofs and args.no_proofs:
         raise UsageError("--proofs and --no-proofs exclude each other")
     all_claims()
-    only = None
-    if args.only:
-        only = [s.strip() for s in args.only.split(",") if s.strip()]
-        unknown = [i for i in only if i not in REGISTRY]
-        if unknown:
-            raise UsageError(
-                f"--only: unknown claim id(s) {unknown}; valid ids: {', '.join(REGISTRY)}"
-            )
+    if args.list:
+        for c in REGISTRY.values():
+            print(f"{c.id:<22} {c.reference}")
+        return 0
+    only = names_option(args.only, "--only", list(REGISTRY), "claim id", "simlemma check --list")
     if args.jobs < 1:
         raise UsageError(f"--jobs must be >= 1, got {args.jobs}")
     if args.backend not in ("loky", "threading", "multiprocessing", "dask"):
@@ -155,6 +154,11 @@ def run(args: argparse.Namespace) -> int:
         output_dir(proofs_dir, "--proofs")
     if store is not None:
         output_dir(store, "--store")
+        resume_note(args, f"finished checks are kept in {store}/: the same command continues "
+                    "where it stopped; no report was written")
+    else:
+        resume_note(args, "no report was written (--store DIR keeps finished checks, so that "
+                    "a rerun continues)")
     if args.backend == "dask":
         try:
             from dask.distributed import Client

@@ -12,7 +12,7 @@ import math
 from typing import Any
 
 from simlemma_app._format import sig
-from simlemma_app.cli import UsageError, output_dir
+from simlemma_app.cli import UsageError, output_dir, resume_note
 
 HELP = """\
 rules (the target of every update; thesis Eq. 2.5, 2.7, 5.1-5.3, 6.4-6.5):
@@ -99,6 +99,7 @@ def cmd_run(args: argparse.Namespace) -> int:
     config = check_config(DQNConfig(**kw))  # before the progress bar: errors are one line
     if args.out is not None:
         output_dir(args.out, "--out")  # before training, not after
+    resume_note(args, "no record was written (a run does not resume: start it again)")
     bar = None
     if not args.no_progress:
         from tqdm.auto import tqdm

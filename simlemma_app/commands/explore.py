@@ -10,13 +10,12 @@ from __future__ import annotations
 import argparse
 import json
 import math
-import os
-import tempfile
 import time
 from pathlib import Path
 
 from simlemma_app._format import fixed, markdown_table, sig
-from simlemma_app.cli import UsageError, output_dir, output_file
+from simlemma_app.cli import UsageError, output_dir, output_file, resume_note
+from tabular.sweep import atomic_target
 
 HELP = """\
 numbers:
@@ -92,17 +91,8 @@ def format_table(rows: list[dict]) -> str:
 
 def _savefig_atomic(fig, path: Path) -> None:
     """``fig`` as a PNG at ``path``: a temporary file beside it, then ``os.replace``."""
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
-    os.close(fd)
-    try:
+    with atomic_target(path) as tmp:
         fig.savefig(tmp, format="png", dpi=120)
-        umask = os.umask(0)
-        os.umask(umask)
-        os.chmod(tmp, 0o666 & ~umask)
-        os.replace(tmp, path)
-    except BaseException:
-        Path(tmp).unlink(missing_ok=True)
-        raise
 
 
 def cmd_explore(args: argparse.Namespace) -> int:
@@ -133,6 +123,8 @@ def cmd_explore(args: argparse.Namespace) -> int:
     if args.epsilon is not None and args.epsilon < 0:
         raise UsageError(f"--epsilon must be >= 0, got {args.epsilon}")
     out = output_dir(args.out or f"explore-{args.env}-{args.steps}", "--out")
+    resume_note(args, f"finished runs are kept in {out}/: the same command continues where it "
+                "stopped")
     if args.timings:
         output_file(args.timings, "--timings")
     t0 = time.perf_counter()

@@ -48,37 +48,24 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.set_defaults(func=run)
 
 
-def _split(text: str) -> list[str]:
-    return [s.strip() for s in text.split(",") if s.strip()]
-
-
 def run(args: argparse.Namespace) -> int:
     from proofs_check.ledger import REGISTRY, all_claims
 
     from .. import paper
-    from ..cli import UsageError, output_dir
+    from ..cli import UsageError, names_option, output_dir
 
     if args.jobs < 1:
         raise UsageError(f"--jobs must be >= 1, got {args.jobs}")
     all_claims()
-    only = None
-    if args.only is not None:
-        only = _split(args.only)
-        unknown = [i for i in only if i not in REGISTRY]
-        if unknown or not only:
-            raise UsageError(
-                f"--only: unknown claim id(s) {unknown}; valid ids: {', '.join(REGISTRY)}"
-            )
+    only = names_option(args.only, "--only", list(REGISTRY), "claim id",
+                        "simlemma check --list")
     figures_only = None
     if args.figures_only is not None:
         from .. import figures
 
-        figures_only = _split(args.figures_only)
-        unknown = [n for n in figures_only if n not in figures.FIGURES]
-        if unknown or not figures_only:
-            raise UsageError(
-                f"--figures-only: unknown figure(s) {unknown}; known: {sorted(figures.FIGURES)}"
-            )
+        figures_only = names_option(args.figures_only, "--figures-only",
+                                    list(figures.FIGURES), "figure name",
+                                    "simlemma figures --help")
     output_dir(args.out, "--out")  # before the figures and the ledger run, not after
     if not args.no_figures:
         output_dir(args.figures, "--figures")

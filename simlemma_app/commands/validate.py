@@ -14,7 +14,7 @@ import importlib.util
 from typing import Any
 
 from simlemma_app._format import nested, table
-from simlemma_app.cli import UsageError, output_dir
+from simlemma_app.cli import UsageError, output_dir, resume_note
 
 HELP = """\
 experiments (deep.validate; thesis chapters 3, 5, 6):
@@ -84,6 +84,8 @@ def cmd_validate(args: argparse.Namespace) -> int:
         raise UsageError("--scheduler needs --backend dask")
     out = args.out if args.out is not None else str(default_out(args.name, args.profile))
     output_dir(out, "--out")  # before any run
+    resume_note(args, f"finished runs are kept in {out}/: the same command continues where it "
+                "stopped")
     bar = None
     if not args.no_progress:
         from tqdm.auto import tqdm

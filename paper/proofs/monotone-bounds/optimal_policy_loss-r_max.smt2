@@ -1,0 +1,22 @@
+; simlemma proof certificate, SMT-LIB 2. Re-run with: z3 optimal_policy_loss-r_max.smt2
+; proof: monotone-bounds (claims: monotone-bounds)
+; step optimal_policy_loss-r_max: optimal_policy_loss is non-decreasing in r_max
+; expected answer: unsat: the goal follows from the hypotheses
+; without the line (assert (not goal)) the hypotheses alone answer sat (they are consistent: the step is not vacuous)
+(set-option :timeout 20000)
+(declare-const eps_R Real) ; reward error
+(declare-const eps_T Real) ; transition error (L1; per entry for the options bounds)
+(declare-const gamma Real) ; discount
+(declare-const r_max Real) ; rewards lie in [0, r_max]
+(declare-const r_max_2 Real) ; a second r_max
+(assert (and (>= gamma 0.0) (< gamma 1.0))) ; [domain] 0 <= gamma < 1
+(assert (and (>= eps_T 0.0) (<= eps_T 2.0))) ; [domain] 0 <= eps_T <= 2
+(assert (and (>= eps_R 0.0) (<= eps_R r_max) (> r_max 0.0))) ; [domain] 0 <= eps_R <= the reward range
+(assert (and (>= eps_R 0.0) (<= eps_R r_max_2) (> r_max_2 0.0))) ; [domain] 0 <= eps_R <= the reward range (for r_max_2)
+(assert (<= r_max r_max_2)) ; [domain] r_max <= r_max_2
+(define-fun goal () Bool (let ((a!1 (- 1.0 (* gamma (- 1.0 (/ eps_T 2.0))))))
+(let ((a!2 (* 2.0 (- (/ r_max (- 1.0 gamma)) (/ (- r_max eps_R) a!1))))
+      (a!3 (* 2.0 (- (/ r_max_2 (- 1.0 gamma)) (/ (- r_max_2 eps_R) a!1)))))
+  (<= a!2 a!3))))
+(assert (not goal))
+(check-sat)

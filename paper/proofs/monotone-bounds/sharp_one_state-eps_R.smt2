@@ -1,0 +1,19 @@
+; simlemma proof certificate, SMT-LIB 2. Re-run with: z3 sharp_one_state-eps_R.smt2
+; proof: monotone-bounds (claims: monotone-bounds)
+; step sharp_one_state-eps_R: sharp_one_state is non-decreasing in eps_R
+; expected answer: unsat: the goal follows from the hypotheses
+; without the line (assert (not goal)) the hypotheses alone answer sat (they are consistent: the step is not vacuous)
+(set-option :timeout 20000)
+(declare-const eps_R Real) ; reward error
+(declare-const eps_R_2 Real) ; a second eps_R
+(declare-const eps_T Real) ; transition error (L1; per entry for the options bounds)
+(declare-const gamma Real) ; discount
+(declare-const r_max Real) ; rewards lie in [0, r_max]
+(assert (and (>= gamma 0.0) (< gamma 1.0))) ; [domain] 0 <= gamma < 1
+(assert (and (>= eps_T 0.0) (<= eps_T 2.0))) ; [domain] 0 <= eps_T <= 2
+(assert (and (>= eps_R 0.0) (<= eps_R r_max) (> r_max 0.0))) ; [domain] 0 <= eps_R <= the reward range
+(assert (and (>= eps_R_2 0.0) (<= eps_R_2 r_max) (> r_max 0.0))) ; [domain] 0 <= eps_R <= the reward range (for eps_R_2)
+(assert (<= eps_R eps_R_2)) ; [domain] eps_R <= eps_R_2
+(define-fun goal () Bool (<= (/ eps_R (- 1.0 gamma)) (/ eps_R_2 (- 1.0 gamma))))
+(assert (not goal))
+(check-sat)

@@ -1,0 +1,22 @@
+; simlemma proof certificate, SMT-LIB 2. Re-run with: z3 13-finite-one-state.smt2
+; proof: order-bounds (claims: order-bounds)
+; step 13-finite-one-state: termwise eps_R <= r - (r - eps_R) q^t, so the one-state supremum eps_R H is at most the improved bound
+; lemmas: power_range, series_monotone
+; termwise: the goal holds for the generic term; lemma series_monotone gives the sums: (<= (* eps_R H) S_tight)
+; expected answer: unsat: the goal follows from the hypotheses
+; without the line (assert (not goal)) the hypotheses alone answer sat (they are consistent: the step is not vacuous)
+(set-option :timeout 20000)
+(declare-const eps_R Real) ; reward error
+(declare-const eps_T Real) ; transition error (L1; per entry for the options bounds)
+(declare-const q Real) ; 1 - eps_T/2
+(declare-const q_t Real) ; (1 - eps_T/2)^t
+(declare-const r_max Real) ; rewards lie in [0, r_max]
+(declare-const t Real) ; step
+(assert (and (>= eps_T 0.0) (<= eps_T 2.0))) ; [domain] 0 <= eps_T <= 2
+(assert (and (>= eps_R 0.0) (<= eps_R r_max) (> r_max 0.0))) ; [domain] 0 <= eps_R <= r_max
+(assert (= q (- 1.0 (/ eps_T 2.0)))) ; [definition: q]
+(assert (>= t 0.0)) ; [domain] t >= 0
+(assert (=> (and (>= q 0.0) (<= q 1.0)) (and (>= q_t 0.0) (<= q_t 1.0)))) ; [lemma: power_range]
+(define-fun goal () Bool (<= eps_R (- r_max (* (- r_max eps_R) q_t))))
+(assert (not goal))
+(check-sat)

@@ -1,0 +1,15 @@
+; simlemma proof certificate, SMT-LIB 2. Re-run with: z3 02-absolute-reward.smt2
+; proof: thm-2 (claims: thm-2, thm-2-proof, eq-4.12, sec-4.2.1)
+; step 02-absolute-reward: line 2: R - R_hat <= |R - R_hat|
+; expected answer: unsat: the goal follows from the hypotheses
+; without the line (assert (not goal)) the hypotheses alone answer sat (they are consistent: the step is not vacuous)
+(set-option :timeout 20000)
+(declare-const a Real) ; <P_{s0}, V>
+(declare-const b Real) ; <P_hat_{s0}, V_hat>
+(declare-const gamma Real) ; discount
+(declare-const r Real) ; R^pi_{s0}
+(declare-const rh Real) ; R_hat^pi_{s0}
+(define-fun goal () Bool (let ((a!1 (+ (ite (>= (- r rh) 0.0) (- r rh) (- (- r rh))) (* gamma (- a b)))))
+  (<= (+ (- r rh) (* gamma (- a b))) a!1)))
+(assert (not goal))
+(check-sat)
