@@ -19,6 +19,7 @@ from __future__ import annotations
 
 import contextlib
 import copy
+import inspect
 import math
 import time
 from collections.abc import Iterator
@@ -30,6 +31,14 @@ import torch
 from torch import nn
 
 from tabular import rules
+from tabular._options import (
+    check_int,
+    check_json,
+    check_kwargs,
+    check_name,
+    check_number,
+    show,
+)
 
 from . import targets
 from .nets import q_network
@@ -102,57 +111,104 @@ class DQNConfig:
 
 
 def _fail(name: str, value: object, rule: str) -> None:
-    raise ValueError(f"{name} = {value!r} {rule}")
+    raise ValueError(f"{name} = {show(value)} {rule}")
+
+
+#: Integer options and their least value (the largest is :data:`tabular._options.MAX_INT`).
+_INT_OPTIONS = {"steps": 1, "batch_size": 1, "buffer_size": 1, "learning_starts": 0,
+                "train_every": 1, "novelty_every": 1, "target_every": 1, "eps_decay": 1,
+                "seed": 0}  # fmt: skip
+#: Real options: (low, high, low end open, high end open).
+_REAL_OPTIONS = {
+    "gamma": (0.0, 1.0, False, True), "kappa": (0.0, None, False, False),
+    "lr": (0.0, None, True, False), "adam_eps": (0.0, None, True, False),
+    "grad_clip": (0.0, None, True, False), "eps_start": (0.0, 1.0, False, False),
+    "eps_end": (0.0, 1.0, False, False),
+}  # fmt: skip
+#: Flags: each must be a ``bool`` (``"no"`` or ``0`` is refused, not read as true or false).
+_FLAG_OPTIONS = ("clip", "conv", "double", "prioritized")
+
+
+def _check_env_keys(name: str, constructor: Any, kwargs: dict[str, Any]) -> None:
+    """Unknown ``env_kwargs`` keys are refused before anything is built, when the
+    environment's constructor names its options (not for those taking ``**params``)."""
+    try:
+        params = inspect.signature(constructor).parameters.values()
+    except (TypeError, ValueError):  # pragma: no cover - a constructor without a signature
+        return
+    if any(p.kind is inspect.Parameter.VAR_KEYWORD for p in params):
+        return
+    known = [p.name for p in params if p.kind in (p.POSITIONAL_OR_KEYWORD, p.KEYWORD_ONLY)]
+    for key in kwargs:
+        if key not in known:
+            raise TypeError(f"env_kwargs key {key!r} is not an option of environment {name!r} "
+                            f"(options: {', '.join(known)})")  # fmt: skip
 
 
 def check_config(c: DQNConfig) -> DQNConfig:
-    """Validate a configuration; ``ValueError`` naming the argument and the value."""
-    from .envs import ENVIRONMENTS
+    """Validate a configuration at the boundary and return it unchanged.
 
-    if c.env not in ENVIRONMENTS:
-        _fail("env", c.env, f"is not one of {sorted(ENVIRONMENTS)}")
-    if c.rule not in targets.RULES:
-        _fail("rule", c.rule, f"is not one of {list(targets.RULES)}")
-    if c.novelty is not None and c.novelty not in NOVELTIES:
-        _fail("novelty", c.novelty, f"is not one of {list(NOVELTIES)}")
+    Strict about kinds, because the record stores the configuration as JSON and a conversion
+    would misread it: every flag (``clip``, ``conv``, ``double``, ``prioritized``) must be a
+    ``bool``; integers must be Python ``int`` (not ``bool``, not ``5.0``) in ``[least,
+    2**62]``; reals Python ``int`` or ``float``, finite, in their interval (``gamma`` in
+    ``[0, 1)``, ``kappa >= 0``, ``lr``, ``adam_eps``, ``grad_clip > 0``, ``eps_start`` and
+    ``eps_end`` in ``[0, 1]``, ``v_max`` ``None`` or ``> 0``); names must be strings naming
+    what they name; ``hidden`` a non-empty list or tuple of positive integers;
+    ``env_kwargs`` and ``novelty_kwargs`` dicts with identifier keys and JSON values,
+    ``novelty_kwargs`` empty without a ``novelty`` and otherwise only options of that module,
+    each checked by the module's own rules (:func:`deep.novelty.check_options`; checks that
+    need the observation shape, such as the lengths of ``low`` and ``high``, run when the
+    module is built). ``TypeError`` for a wrong kind, ``ValueError`` for a value outside its
+    domain; each message names the option and shows the value.
+    """
+    from .envs import ENVIRONMENTS
+    from .novelty import MODULES, check_options
+
+    if not isinstance(c, DQNConfig):
+        raise TypeError(f"config must be a DQNConfig, got {type(c).__name__}")
+    check_name(c.env, "env", sorted(ENVIRONMENTS))
+    check_name(c.rule, "rule", list(targets.RULES))
+    if c.novelty is not None:
+        check_name(c.novelty, "novelty", list(NOVELTIES))
     if c.rule in ("bbe", "vmi", "doie") and c.novelty is None:
         _fail("novelty", c.novelty, f"must name a novelty module for rule={c.rule!r}")
     if c.rule == "doie" and c.novelty not in KNOWNNESS_MODULES:
         _fail("novelty", c.novelty, f"must provide knownness for rule='doie': one of "
               f"{list(KNOWNNESS_MODULES)}")  # fmt: skip
-    for name in ("steps", "batch_size", "buffer_size", "train_every", "novelty_every",
-                 "target_every", "eps_decay"):  # fmt: skip
+    for name, least in _INT_OPTIONS.items():
         x = getattr(c, name)
-        if isinstance(x, bool) or not isinstance(x, int) or x < 1:
-            _fail(name, x, "must be a positive integer")
-    if isinstance(c.learning_starts, bool) or not isinstance(c.learning_starts, int) or (
-        c.learning_starts < 0
-    ):
-        _fail("learning_starts", c.learning_starts, "must be an integer >= 0")
-    if not c.hidden or any(isinstance(h, bool) or not isinstance(h, int) or h < 1
-                           for h in c.hidden):  # fmt: skip
+        if isinstance(x, int) and not isinstance(x, bool) and x < least:
+            _fail(name, x, "must be a positive integer" if least else "must be an integer >= 0")
+        check_int(x, name, least, numpy=False)
+    if not isinstance(c.hidden, (tuple, list)) or not c.hidden:
         _fail("hidden", c.hidden, "must be a non-empty tuple of positive integers")
-    for name, lo, hi, lo_open, hi_open in (
-        ("gamma", 0.0, 1.0, False, True), ("kappa", 0.0, math.inf, False, True),
-        ("lr", 0.0, math.inf, True, True), ("adam_eps", 0.0, math.inf, True, True),
-        ("grad_clip", 0.0, math.inf, True, True), ("eps_start", 0.0, 1.0, False, False),
-        ("eps_end", 0.0, 1.0, False, False),
-    ):  # fmt: skip
+    for i, h in enumerate(c.hidden):
+        check_int(h, f"hidden[{i}]", 1, numpy=False)
+    for name, (lo, hi, lo_open, hi_open) in _REAL_OPTIONS.items():
+        check_number(getattr(c, name), name, lo, hi, lo_open=lo_open, hi_open=hi_open,
+                     numpy=False)  # fmt: skip
+    for name in _FLAG_OPTIONS:
         x = getattr(c, name)
-        if isinstance(x, bool) or not isinstance(x, (int, float)) or not math.isfinite(x):
-            _fail(name, x, "must be a finite number")
-        if (x <= lo if lo_open else x < lo) or (x >= hi if hi_open else x > hi):
-            left, right = "(" if lo_open else "[", ")" if hi_open else "]"
-            _fail(name, x, f"is outside {left}{lo}, {hi}{right}")
+        if not isinstance(x, bool):
+            raise TypeError(f"{name} must be a bool (True or False), got {show(x)}")
     if c.rule in ("vmi",) and c.gamma == 0.0:
         _fail("gamma", c.gamma, "must be > 0 for rule='vmi' (lambda = kappa / (gamma V_MAX))")
-    if c.v_max is not None and (isinstance(c.v_max, bool) or not isinstance(c.v_max, (int, float))
-                                or not math.isfinite(c.v_max) or c.v_max <= 0):  # fmt: skip
-        _fail("v_max", c.v_max, "must be a finite number > 0")
-    if c.loss not in ("huber", "mse"):
-        _fail("loss", c.loss, "is not one of ['huber', 'mse']")
-    if not isinstance(c.seed, int) or isinstance(c.seed, bool) or c.seed < 0:
-        _fail("seed", c.seed, "must be an integer >= 0")
+    if c.v_max is not None:
+        check_number(c.v_max, "v_max", 0.0, lo_open=True, numpy=False)
+    check_name(c.loss, "loss", ["huber", "mse"])
+    for name in ("env_kwargs", "novelty_kwargs"):
+        kw = getattr(c, name)
+        if not isinstance(kw, dict):
+            raise TypeError(f"{name} must be a dict of keyword arguments, got {show(kw)}")
+        check_kwargs(kw, name)
+        check_json(kw, name)
+    _check_env_keys(c.env, ENVIRONMENTS[c.env], c.env_kwargs)
+    if c.novelty is None:
+        if c.novelty_kwargs:
+            _fail("novelty_kwargs", c.novelty_kwargs, "needs a novelty module (novelty is None)")
+    else:
+        check_options(MODULES[c.novelty], c.novelty_kwargs, "novelty_kwargs")
     return c
 
 

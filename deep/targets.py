@@ -23,9 +23,13 @@ the bonus scale of Sec. 6.2.2 (not DOIE's knownness, which the table writes ``ka
 
 from __future__ import annotations
 
+import math
+import numbers
+
 import torch
 
 from tabular import rules
+from tabular._validation import real_input
 
 __all__ = ["RULES", "target"]
 
@@ -35,6 +39,41 @@ RULES = ("plain", "bbe", "vmi", "doie")
 
 def _gather(q: torch.Tensor, a: torch.Tensor) -> torch.Tensor:
     return q.gather(1, a.unsqueeze(1)).squeeze(1)
+
+
+def _number(x: object, name: str, lo: float, *, hi: float = math.inf, open_lo: bool = False):
+    """A finite real number (Python or numpy) in ``[lo, hi]`` (``(lo, hi]`` with ``open_lo``)."""
+    if isinstance(x, bool) or not isinstance(x, numbers.Real):
+        raise TypeError(f"{name} must be a real number, got {type(x).__name__} {x!r}")
+    x = float(x)
+    if not math.isfinite(x):
+        raise ValueError(f"{name} = {x!r} is not finite")
+    if x < lo or (open_lo and x == lo) or x > hi:
+        interval = f"{'(' if open_lo else '['}{lo:g}, {hi:g}]"
+        raise ValueError(f"{name} = {x!r} is outside {interval}")
+    return x
+
+
+def _tensor(x: object, name: str, b: int | None, a: int | None = None) -> torch.Tensor:
+    """``x`` a real tensor of shape ``(B,)`` (``a is None``) or ``(B, A)`` (``a = -1``: any
+    ``A``); ``b``: the batch size required (``None``: any). Promoted as :mod:`tabular.rules`
+    promotes (integer and boolean tensors to the default floating dtype, float16 and bfloat16
+    to float32)."""
+    what = "(B,)" if a is None else "(B, A)"
+    if not isinstance(x, torch.Tensor):
+        raise TypeError(f"{name} must be a torch.Tensor of shape {what}, got {type(x).__name__}")
+    shape = x.shape
+    if (
+        len(shape) != (1 if a is None else 2)
+        or (b is not None and shape[0] != b)
+        or (a is not None and a >= 0 and shape[1] != a)
+    ):
+        want = [str(b) if b is not None else "B"]
+        if a is not None:
+            want.append(str(a) if a >= 0 else "A")
+        shown = what if b is None else f"{what} = ({', '.join(want)}{',' * (a is None)})"
+        raise ValueError(f"{name} must have shape {shown}, got {tuple(shape)}")
+    return real_input(x, name)
 
 
 def target(
@@ -73,7 +112,45 @@ def target(
         :math:`V_{MAX}` (= :math:`Q_{MAX}` for "doie"); required by "vmi", "doie" and ``clip``.
     clip : bool, optional
         Clip the target at ``v_max``.
+
+    Notes
+    -----
+    Inputs are checked once, cheaply (shapes and dtypes, no pass over the values): ``B = 0``
+    (an empty batch) gives an empty target; a 0-d tensor, a missing or empty action axis, or
+    tensors of different batch sizes are refused with a ``ValueError`` naming the argument and
+    its shape; an argument the rule needs (``bonus``, ``knownness_next``, ``v_max``) missing
+    is refused by name. ``gamma`` must be a number in ``[0, 1]``, ``scale >= 0`` and ``v_max``
+    a finite number (``> 0`` for "vmi"). Integer and boolean tensors (``terminated`` as a
+    mask) are promoted to the default floating dtype, float16 and bfloat16 to float32, as
+    :mod:`tabular.rules` does; NaN entries propagate as NaN.
     """
+    if rule not in RULES:
+        raise ValueError(f"rule must be one of {RULES}, got {rule!r}")
+    gamma = _number(gamma, "gamma", 0.0, hi=1.0)
+    rewards = _tensor(rewards, "rewards", None)
+    b = rewards.shape[0]
+    terminated = _tensor(terminated, "terminated", b)
+    q_next_target = _tensor(q_next_target, "q_next_target", b, -1)
+    n_actions = q_next_target.shape[1]
+    if n_actions == 0:
+        raise ValueError(f"q_next_target has no actions (shape {tuple(q_next_target.shape)})")
+    if q_next_online is not None:
+        q_next_online = _tensor(q_next_online, "q_next_online", b, n_actions)
+    if rule in ("bbe", "vmi"):
+        scale = _number(scale, "scale", 0.0)
+        if bonus is None:
+            raise ValueError(f"bonus is required by rule {rule!r}, got None")
+        bonus = _tensor(bonus, "bonus", b)
+    if rule == "doie":
+        if knownness_next is None:
+            raise ValueError("knownness_next is required by rule 'doie', got None")
+        knownness_next = _tensor(knownness_next, "knownness_next", b, n_actions)
+    if rule in ("vmi", "doie") or clip:
+        if v_max is None:
+            need = f"rule {rule!r}" if rule in ("vmi", "doie") else "clip=True"
+            raise ValueError(f"v_max is required by {need}, got None")
+        # vmi's lambda = kappa / (gamma V_MAX) divides by it
+        v_max = _number(v_max, "v_max", 0.0 if rule == "vmi" else -math.inf, open_lo=rule == "vmi")
     with torch.no_grad():
         gamma_t = gamma * (1.0 - terminated)
         if rule == "doie":
@@ -92,11 +169,9 @@ def target(
                 y = rules.td_target(rewards, v_next, gamma_t)
             elif rule == "bbe":
                 y = rules.bbe_target(rewards, v_next, scale * bonus, gamma_t)
-            elif rule == "vmi":
+            else:  # "vmi"
                 w = rules.vmi_weight(scale, bonus, gamma, v_max)
                 y = rules.vmi_target(rewards, v_next, w, v_max, gamma_t)
-            else:
-                raise ValueError(f"rule must be one of {RULES}, got {rule!r}")
         if clip:
             y = rules.clip_target(y, v_max)
         return y

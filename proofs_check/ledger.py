@@ -270,7 +270,12 @@ def get(claim_id: str) -> Claim:
     try:
         return REGISTRY[claim_id]
     except KeyError:
-        raise KeyError(f"unknown claim id {claim_id!r}; valid ids: {', '.join(REGISTRY)}") from None
+        import difflib
+
+        near = difflib.get_close_matches(str(claim_id), list(REGISTRY), n=3, cutoff=0.5)
+        hint = f"; did you mean {', '.join(map(repr, near))}?" if near else ""
+        raise KeyError(f"unknown claim id {claim_id!r}{hint} (all ids: proofs_check.ledger."
+                       "REGISTRY, or simlemma check --list)") from None
 
 
 def run_check(claim_id: str, check_name: str, profile: Profile) -> dict[str, Any]:

@@ -11,7 +11,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from tabular.sweep import ignore_interrupts, write_atomic
+from tabular.sweep import ignore_interrupts, shield_worker_starts, write_atomic
 
 from .equations import Coverage, coverage
 from .ledger import (
@@ -267,6 +267,8 @@ def run_ledger(
         # local workers ignore SIGINT: a Ctrl-C stops this process, which shuts them down
         extra = {"initializer": ignore_interrupts} if backend == "loky" else {}
         with parallel_backend(backend, n_jobs=jobs, **extra):
+            if backend == "loky":
+                shield_worker_starts()
             results = Parallel(verbose=0)(
                 delayed(_stored_check)(cid, name, prof, store_dir) for cid, name in tasks
             )

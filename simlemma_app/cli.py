@@ -222,13 +222,27 @@ def _clip(text: str, limit: int = 60) -> str:
     return text if len(text) <= limit else text[: limit - 3] + "..."
 
 
-def short_message(msg: str, limit: int = 400) -> str:
-    """A message for the terminal: one line, and a longer one keeps its head (what went wrong
-    and where) and its tail (the reason), never a dump of an input."""
+def _clip_path(text: str, limit: int) -> str:
+    """A path of at most ``limit`` characters: its start and its end (the file's name)."""
+    if len(text) <= limit:
+        return text
+    head = (limit - 3) // 3
+    return text[:head] + "..." + text[-(limit - 3 - head):]
+
+
+#: The longest error line the command prints (prefix ``simlemma CMD: error: `` included).
+MAX_LINE = 200
+
+
+def short_message(msg: str, limit: int = 170) -> str:
+    """A message for the terminal: one line of at most ``limit`` characters; a longer one keeps
+    its head (what went wrong and where) and its tail (the reason), never a dump of an
+    input."""
     msg = " ".join(str(msg).split())
     if len(msg) <= limit:
         return msg
-    return msg[: limit - 130] + " ... " + msg[-120:]
+    tail = max(20, limit * 2 // 5)
+    return msg[: limit - tail - 5] + " ... " + msg[-tail:]
 
 
 _INVALID_CHOICE = re.compile(r"(argument [^:]+): invalid choice: '([^']*)' \(choose from (.*)\)")
@@ -245,7 +259,8 @@ class _Parser(argparse.ArgumentParser):
             choices = [c.strip().strip("'") for c in m.group(3).split(",")]
             message = f"{m.group(1)}: invalid choice {_clip(m.group(2))!r}" + _close(
                 m.group(2), choices)
-        self.exit(2, f"{self.prog}: error: {short_message(message)} (see {self.prog} --help)\n")
+        head, hint = f"{self.prog}: error: ", f" (see {self.prog} --help)"
+        self.exit(2, head + short_message(message, MAX_LINE - len(head) - len(hint)) + hint + "\n")
 
 
 def _list(kind: Callable[[str], Any], label: str) -> Callable[[str], list[Any]]:
@@ -834,11 +849,13 @@ def main(argv: Sequence[str] | None = None) -> int:
     except (UsageError, ValueError, TypeError, KeyError) as exc:
         _remove_created()
         msg = exc.args[0] if exc.args else str(exc)
-        print(f"simlemma {args.command}: error: {short_message(msg)}", file=sys.stderr)
+        head = f"simlemma {args.command}: error: "
+        print(head + short_message(msg, MAX_LINE - len(head)), file=sys.stderr)
         return 2
     except OSError as exc:  # a path that cannot be read or written: the user's input
         _remove_created()
-        print(f"simlemma {args.command}: error: {_os_error_text(exc)}", file=sys.stderr)
+        head = f"simlemma {args.command}: error: "
+        print(head + short_message(_os_error_text(exc), MAX_LINE - len(head)), file=sys.stderr)
         return 2
     finally:
         _OUTPUTS.clear()
@@ -858,8 +875,13 @@ def _os_error_text(exc: OSError) -> str:
     chosen = _option_of(filename)
     if chosen is not None and exc.errno in _WRITE_ERRNOS:
         option, path = chosen
-        return (f"cannot write {str(filename)!r} ({option} {str(path)!r}): {reason}; nothing "
-                "half-written was left")
+        try:  # the file relative to the option's path, so that the line stays short
+            inner = os.path.relpath(str(filename), str(path))
+        except ValueError:  # pragma: no cover - another drive
+            inner = str(filename)
+        where = (f"{option} {_clip_path(str(path), 70)!r}" if inner == "." else
+                 f"{_clip_path(inner, 50)!r} under {option} {_clip_path(str(path), 50)!r}")
+        return f"{reason}: cannot write {where}; nothing half-written was left"
     return f"{reason}: {str(filename)!r}" if filename else reason
 
 

@@ -7,6 +7,7 @@ section 5). ``ValueError`` is raised for a bad value or shape, ``TypeError`` for
 
 from __future__ import annotations
 
+import math
 import numbers
 
 import numpy as np
@@ -225,3 +226,108 @@ def check_distribution_rows(
                 f"row {_fmt_index(name, idx)} sums to {_py(sums[idx])!r}, expected at most "
                 f"{max_row_sum} (within {PROB_ATOL:g})"
             )
+
+
+# --------------------------------------------------------------------------------------------
+# Array-API inputs (tabular.rules, deep.targets): cheap checks for code that runs every step
+# --------------------------------------------------------------------------------------------
+# What an argument of a rule may be, and what happens to it (the policy the docstring of
+# :mod:`tabular.rules` states): a Python real number (finite; ints and bools become floats),
+# or an array of an array-API library whose dtype decides, once per (array type, dtype) and
+# then from a cache: real floating of 32 bits or more as given; integer and boolean arrays
+# cast to the backend's default floating dtype; float16 and bfloat16 to float32; anything
+# else refused. Array *values* are never inspected (no pass over the data, no device sync).
+
+_KEEP, _TO_DEFAULT_FLOAT, _TO_FLOAT32, _NOT_REAL = range(4)
+#: (array type, dtype) -> one of the four actions above.
+_DTYPE_ACTIONS: dict[tuple[type, object], int] = {}
+
+
+def _classify_array(x: object, name: str) -> int:
+    """The action for ``x``'s dtype (cached); ``TypeError`` if ``x`` is not an array."""
+    from array_api_compat import array_namespace
+
+    dtype = getattr(x, "dtype", None)
+    try:
+        xp = None if dtype is None or isinstance(x, (str, bytes)) else array_namespace(x)
+    except TypeError:
+        xp = None
+    if xp is None:
+        raise TypeError(
+            f"{name} must be a real number or an array (numpy, torch, array-api-strict or "
+            f"another array-API library), got {_describe(x)}"
+        )
+    if xp.isdtype(dtype, "real floating"):
+        action = _KEEP if xp.finfo(dtype).bits >= 32 else _TO_FLOAT32
+    elif xp.isdtype(dtype, ("bool", "integral")):
+        action = _TO_DEFAULT_FLOAT
+    else:
+        action = _NOT_REAL
+    _DTYPE_ACTIONS[(type(x), dtype)] = action
+    return action
+
+
+def _cast_array(x: object, name: str, action: int) -> object:
+    from array_api_compat import array_namespace
+
+    if action == _NOT_REAL:
+        raise TypeError(
+            f"{name} must hold real numbers, got dtype {x.dtype} (shape {tuple(x.shape)})"
+        )
+    xp = array_namespace(x)
+    if action == _TO_FLOAT32:
+        return xp.astype(x, xp.float32)
+    default = xp.asarray(0.0).dtype  # the backend's default floating dtype (torch: settable)
+    return xp.astype(x, default)
+
+
+def real_input(x: object, name: str) -> object:
+    """``x`` as a rule computes with it: a finite Python float, or a floating array of the same
+    namespace and device (integer and boolean arrays cast to the backend's default floating
+    dtype, float16 and bfloat16 to float32).
+
+    A Python ``int`` or ``bool`` becomes a ``float``; a number on the host (a Python number or
+    a numpy scalar) that is NaN or infinite is refused (``ValueError``). Array entries
+    (0-d arrays and tensors included) are not inspected.
+    ``TypeError`` for anything that is neither a real number nor a real array (lists,
+    strings, complex numbers or arrays, ``None``).
+    """
+    if isinstance(x, float):  # Python floats and numpy float64 scalars
+        if math.isfinite(x):
+            return x
+        raise ValueError(f"{name} = {float(x)!r} is not finite")
+    if isinstance(x, int):  # bool included
+        try:
+            return float(x)
+        except OverflowError:
+            raise ValueError(f"{name} = {x} is too large for a float") from None
+    try:
+        action = _DTYPE_ACTIONS[(type(x), x.dtype)]  # type: ignore[attr-defined]
+    except (KeyError, AttributeError, TypeError):
+        action = _classify_array(x, name)
+    if isinstance(x, np.generic) and action != _NOT_REAL and not math.isfinite(float(x)):
+        raise ValueError(f"{name} = {float(x)!r} is not finite")  # a number on the host
+    if action == _KEEP:
+        return x
+    return _cast_array(x, name, action)
+
+
+def check_positive_number(x: object, name: str, what: str) -> None:
+    """A number on the host ``x`` (a Python number or a numpy scalar, already
+    :func:`real_input`) must be ``> 0``: ``what`` says why. Arrays pass unchecked (their
+    values are not inspected)."""
+    if isinstance(x, (float, np.generic)) and not x > 0.0:
+        raise ValueError(f"{name} = {float(x)!r} must be > 0 ({what})")
+
+
+def check_last_axis(x: object, name: str, what: str) -> int:
+    """``x`` has a last axis (``what`` it holds) with at least one entry; returns its length.
+    A Python number or a 0-d array, or an empty last axis, is refused (``ValueError``)."""
+    shape = getattr(x, "shape", None)
+    if shape is None or len(shape) == 0:
+        got = "a 0-d array" if shape is not None else f"the number {x!r}"
+        raise ValueError(f"{name} must have a last axis ({what}), got {got}")
+    n = shape[-1]
+    if n == 0:
+        raise ValueError(f"{name} has an empty last axis ({what}): shape {tuple(shape)}")
+    return n

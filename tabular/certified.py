@@ -55,6 +55,28 @@ to 1 within :data:`tabular.PROB_ATOL`, and MacQueen's bounds rely on ``P @ 1 = 1
 of a constant), so :func:`macqueen_bounds` and :func:`residual_bound` use the row-sum range
 ``[1 - PROB_ATOL, 1 + PROB_ATOL]`` rather than exactly 1 (at ``gamma = 0.99`` and rewards of
 order 1, ignoring it could certify an answer ``1e-5`` away from ``V*``).
+
+Unreachable tolerances. Every route refuses a ``tol`` that float64 cannot reach for the values
+at hand, as soon as its iterates show it, with :class:`tabular.iteration.UnreachableTolerance`
+(a ``ValueError`` and a ``RuntimeError``) naming ``tol`` and the achievable tolerance: the
+bounded loop of ``"vi-bounds"``, ``"mpi"``, ``"auto"`` and the end of ``"pi"`` through
+:class:`tabular.iteration.ResolutionWatch` (at rounding level: an iterate that repeats an
+earlier one bit for bit, which proves the loop cycles above ``tol``, or, as a backstop,
+``STALL_ITERATIONS`` backups without a better bound), ``"vi"`` through
+:func:`tabular.iteration.iterate`'s same watch. The resolution is about ``eps ||V*||_inf / (1 -
+gamma)`` (the bracket's half-width can go a little below it), so it is refused when it is met,
+not guessed: a priori bounds on ``||V*||`` such as ``max|R| / (1 - gamma)`` can be orders of
+magnitude too large (goal-reaching models), and a tolerance the loop reaches is never refused
+(over 1,050 solves of every method, ``gamma`` from 0.9 to 0.999999 and ``tol`` from 1e-6 to
+1e-14, every answer that was returned before is returned bit for bit, and the 164 failures end
+40 times sooner in all). Neither is ``tol`` relaxed: a silently looser answer than requested is
+the failure mode this avoids. Measured at ``gamma = 0.999999`` with the default ``tol = 1e-8``
+(random dense models, ``||V*|| = 5.8e5``, resolution ``1.3e-4``), where every bracket method
+ran 100,000 backups (2-40 s by size) and then failed: ``"auto"`` now stops after 3 backups at
+5 states (1 ms), 23 at 50 (3 ms), 91 at 200 (20 ms) and 640 at 500 (0.6 s), naming the
+achievable ``tol`` (about ``1e-4``). Plain value iteration (``"vi"``) is not stopped early
+there: it needs millions of backups to reach rounding level at all, and ends at ``max_iter``
+with a message that says ``tol`` is below the resolution.
 """
 
 from __future__ import annotations
@@ -67,6 +89,7 @@ from numpy.typing import ArrayLike
 
 from . import optimistic
 from ._validation import PROB_ATOL, check_scalar_int
+from .iteration import ResolutionWatch, UnreachableTolerance, not_converged
 from .mdp import MDP
 from .solvers import (
     SolveResult,
@@ -81,6 +104,7 @@ from .solvers import (
 
 __all__ = [
     "CertifiedResult",
+    "UnreachableTolerance",
     "METHODS",
     "MPI_SWEEPS",
     "FORCING",
@@ -386,13 +410,7 @@ def _result(v, q, residual, bound, iterations, method, requested, n: _Counters) 
 def _not_converged(
     requested: str, max_iter: int, what: str, bound: float, tol: float, v, gamma: float
 ) -> RuntimeError:
-    resolution = np.finfo(np.float64).eps * float(np.max(np.abs(v))) / (1.0 - gamma)
-    return RuntimeError(
-        f"solve(method={requested!r}) did not converge: after max_iter = {max_iter} {what} the "
-        f"certified error bound is {bound:.6g}, above tol = {tol:g} (float64 resolution of the "
-        f"bound here is about eps * ||v||_inf / (1 - gamma) = {resolution:.3g}; raise max_iter "
-        f"or tol)"
-    )
+    return not_converged(f"solve(method={requested!r})", max_iter, what, bound, tol, v, gamma)
 
 
 def _solve_vi(mdp: MDP, tol: float, max_iter: int, v0, requested: str) -> CertifiedResult:
@@ -461,6 +479,8 @@ def _bounded_loop(
     pi_cost = PI_EVALUATIONS * (S * S + S**3 / (3.0 * LU_SPEEDUP) + S * S * A)
     half_prev = math.inf  # certified distance of v from V* as a bracket centre
     used_sweeps = False
+    watch = ResolutionWatch(tol, g * (1.0 + PROB_ATOL), S, f"solve(method={requested!r})",
+                            "backups")  # fmt: skip
     for k in range(max_iter + 1):
         tv = q.max(axis=-1)
         residual = float(np.max(np.abs(tv - v)))
@@ -473,6 +493,7 @@ def _bounded_loop(
         if bound <= tol:
             method = "mpi" if used_sweeps else "vi-bounds"
             return _result(v, q, residual, bound, k, method, requested, n)
+        watch.see(k, v, residual, bound)
         if k == max_iter:
             break
         v_mid, half = macqueen_midpoint(tv, v, g)
@@ -567,8 +588,17 @@ def solve(
         ``gamma * (1 + PROB_ATOL) >= 1``.
     RuntimeError
         If the bound is still above ``tol`` after ``max_iter`` iterations.
+    UnreachableTolerance
+        (a ``ValueError`` and a ``RuntimeError``) If ``tol`` is below what float64 lets the
+        certificate reach for these values: the iterates cycle, or stall, at rounding level
+        (module docstring, "Unreachable tolerances"); the message and the exception's
+        ``achievable`` give the best bound reached. At ``gamma = 0.999999`` with values near
+        ``6e5`` and the default ``tol``, ``"auto"`` ends after 3 to 640 backups (5 to 500
+        states) instead of running 100,000.
     """
     _check_record(mdp, MDP, "mdp")
+    if tol is None:  # a float conversion would read it as NaN
+        raise TypeError("tol must be a real number > 0, got None")
     tol = _check_tol(tol)
     method = _check_method(method)
     max_iter = check_scalar_int(max_iter, "max_iter", 1)

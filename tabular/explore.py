@@ -30,12 +30,21 @@ from typing import Any
 
 import numpy as np
 
-from ._validation import check_range, check_scalar_int
+from ._options import (
+    MAX_INT,
+    check_flag,
+    check_int,
+    check_json,
+    check_kwargs,
+    check_name,
+    check_number,
+    show,
+)
 from .agents import AGENTS, Agent, make_agent
 from .envs import ENVIRONMENTS, TabularEnv, make_env
 from .iteration import warm_up
 from .metrics import PolicyValueCache, optimal_values, oracle_expected_rewards, trajectory_metrics
-from .sweep import run_sweep
+from .sweep import BACKENDS, MAX_JOBS, run_sweep
 
 __all__ = [
     "Trajectory",
@@ -79,6 +88,10 @@ DEFAULT_AGENT_PARAMS: dict[str, dict[str, dict[str, Any]]] = {
 #: Agents whose planning schedule ``replan`` applies.
 REPLANNING_AGENTS = ("mbie", "mbie-eb", "vmi", "rmax")
 
+#: The longest run :func:`run` and :func:`sweep` accept (a trajectory of this many steps
+#: already takes hours and gigabytes).
+MAX_STEPS = 10**9
+
 
 @dataclass(frozen=True, eq=False)
 class Trajectory:
@@ -98,7 +111,7 @@ def run_online(env: TabularEnv, agent: Agent, steps: int, *, seed: int | None = 
     ``env.reset(seed=seed)`` draws the first state; the loop is described in the module
     docstring. A new policy is stored only when it differs from the previous one.
     """
-    steps = check_scalar_int(steps, "steps", 1)
+    steps = check_int(steps, "steps", 1, MAX_STEPS, floats=True)
     states = np.empty(steps, dtype=np.int64)
     actions = np.empty(steps, dtype=np.int64)
     rewards = np.empty(steps)
@@ -188,11 +201,9 @@ class RunRecord:
 
 
 def _check_names(env_name: str, agent_names: list[str]) -> None:
-    if env_name not in ENVIRONMENTS:
-        raise ValueError(f"env = {env_name!r} is not one of {sorted(ENVIRONMENTS)}")
+    check_name(env_name, "env", sorted(ENVIRONMENTS))
     for a in agent_names:
-        if a not in AGENTS:
-            raise ValueError(f"agent = {a!r} is not one of {sorted(AGENTS)}")
+        check_name(a, "agent", sorted(AGENTS))
 
 
 def _resolve(
@@ -205,15 +216,21 @@ def _resolve(
     agent_params: dict[str, Any],
 ) -> tuple[dict[str, Any], TabularEnv]:
     _check_names(env_name, [agent_name])
-    steps = check_scalar_int(steps, "steps", 1)
-    seed = check_scalar_int(seed, "seed", 0)
-    env = make_env(env_name, **(env_params or {}))
+    steps = check_int(steps, "steps", 1, MAX_STEPS, floats=True)
+    seed = check_int(seed, "seed", 0, MAX_INT, floats=True)
+    env_params = check_kwargs(env_params, "env_params")
+    check_json(_jsonable(env_params), "env_params")
+    check_kwargs(agent_params, "agent_params")
+    check_json(_jsonable(agent_params), "agent_params")
+    if epsilon is not None:
+        epsilon = check_number(epsilon, "epsilon", 0.0)
+    env = make_env(env_name, **env_params)
     params = dict(DEFAULT_AGENT_PARAMS.get(env_name, {}).get(agent_name, {}))
     params.update(agent_params)
     if epsilon is None:
         v_star, _ = optimal_values(env.model)
         epsilon = 0.1 * float(np.max(v_star))
-    epsilon = float(check_range(epsilon, "epsilon", 0.0))
+    epsilon = check_number(epsilon, "epsilon", 0.0)
     config = _jsonable(
         {
             "env": env_name,
@@ -302,12 +319,18 @@ def run(
     seed : int
         ``>= 0``.
     epsilon : float, optional
-        Accuracy of the PAC sample complexity, in value units (default ``0.1 * max_s V*(s)``).
+        Accuracy of the PAC sample complexity, in value units (default ``0.1 * max_s V*(s)``),
+        a finite real ``>= 0``.
     env_params : dict, optional
         Keyword arguments of the environment's constructor.
     **agent_params
         Keyword arguments of the agent's constructor, on top of
         :data:`DEFAULT_AGENT_PARAMS`.
+
+    ``steps`` lies in ``[1, MAX_STEPS]`` and ``seed`` in ``[0, 2**62]`` (integers, or integral
+    floats); ``env_params`` is a ``dict`` with identifier keys; parameters must be JSON data
+    (the record stores them: finite numbers, strings, booleans, lists). ``TypeError`` for a
+    wrong kind, ``ValueError`` for a value outside its domain, each naming the argument.
     """
     config, env = _resolve(env_name, agent_name, steps, seed, epsilon, env_params, agent_params)
     return _run_config(config, env)
@@ -383,7 +406,20 @@ def sweep(
         Where the runs go (:func:`tabular.sweep.run_sweep`): ``"loky"`` (local processes,
         ``n_jobs`` of them) or ``"dask"`` (a ``dask.distributed`` cluster: an existing
         ``client``, or the scheduler at address ``scheduler``); the records are the same.
+
+    Every option is checked before any run starts or any file is written (``TypeError`` for a
+    wrong kind, ``ValueError`` for a value outside its domain, each naming the option):
+    ``agents`` a non-empty list of distinct names (a string is refused, not split into
+    letters); ``seeds`` an integer in ``[1, 2**62]`` or a non-empty list of distinct integers
+    ``>= 0``; ``steps`` in ``[1, MAX_STEPS]``; ``n_jobs`` in ``[1, MAX_JOBS]`` or ``-1`` (not a
+    ``bool``); ``progress`` a ``bool``; ``env_params`` a ``dict`` and ``agent_params`` a
+    ``dict`` of ``dict`` keyed by agents of the sweep; ``replan`` ``None``, an integer ``>= 1``
+    or a schedule name the agents know (``"doubling"``); ``backend`` one of
+    :data:`tabular.sweep.BACKENDS`. Each agent is built once with its parameters, so a bad
+    agent parameter is refused here, not in a worker.
     """
+    if isinstance(agents, (str, bytes)) or not isinstance(agents, (list, tuple)):
+        raise TypeError(f"agents must be a list of agent names, got {show(agents)}")
     agents = list(agents)
     _check_names(env_name, agents)
     if not agents:
@@ -391,18 +427,37 @@ def sweep(
     if len(set(agents)) != len(agents):
         raise ValueError(f"agents has duplicates: {agents}")
     if isinstance(seeds, (int, np.integer)) and not isinstance(seeds, bool):
-        seed_list = list(range(check_scalar_int(seeds, "seeds", 1)))
-    else:
-        seed_list = [check_scalar_int(s, "seeds[]", 0) for s in seeds]
+        seed_list = list(range(check_int(seeds, "seeds", 1, MAX_INT)))
+    elif isinstance(seeds, (list, tuple, range, np.ndarray)):
+        seed_list = [check_int(s, f"seeds[{i}]", 0, MAX_INT, floats=True)
+                     for i, s in enumerate(seeds)]  # fmt: skip
         if not seed_list:
             raise ValueError("seeds must contain at least one seed")
-    steps = check_scalar_int(steps, "steps", 1)
-    if not isinstance(n_jobs, (int, np.integer)) or n_jobs == 0 or n_jobs < -1:
-        raise ValueError(f"n_jobs = {n_jobs!r} must be a positive integer or -1")
-    agent_params = dict(agent_params or {})
+        if len(set(seed_list)) != len(seed_list):
+            raise ValueError(f"seeds has duplicates: {show(seed_list, 60)}")
+    else:
+        raise TypeError(f"seeds must be a number of seeds or a list of seeds, got {show(seeds)}")
+    steps = check_int(steps, "steps", 1, MAX_STEPS, floats=True)
+    if (isinstance(n_jobs, bool) or not isinstance(n_jobs, (int, np.integer)) or n_jobs == 0
+            or n_jobs < -1 or n_jobs > MAX_JOBS):  # fmt: skip
+        raise ValueError(
+            f"n_jobs = {show(n_jobs)} must be a positive integer up to {MAX_JOBS} or -1"
+        )
+    n_jobs = int(n_jobs)
+    check_flag(progress, "progress")
+    env_params = check_kwargs(env_params, "env_params")
+    agent_params = dict(check_kwargs(agent_params, "agent_params"))
     unknown = sorted(set(agent_params) - set(agents))
     if unknown:
         raise ValueError(f"agent_params names agents not in the sweep: {unknown}")
+    for name, kw in agent_params.items():
+        check_kwargs(kw, f"agent_params[{name!r}]")
+    if replan is not None and not isinstance(replan, str):  # a string: the agents check it
+        check_int(replan, "replan", 1, MAX_INT)
+    if not isinstance(backend, str) or backend not in BACKENDS:
+        raise ValueError(f"backend = {show(backend)} is not one of {list(BACKENDS)}")
+    if epsilon is not None:
+        check_number(epsilon, "epsilon", 0.0)
     if epsilon is None:
         v_star, _ = optimal_values(make_env(env_name, **(env_params or {})).model)
         epsilon = 0.1 * float(np.max(v_star))
@@ -414,8 +469,11 @@ def sweep(
         if replan is not None and name in REPLANNING_AGENTS:
             params["replan"] = replan
         for seed in seed_list:
-            config, _ = _resolve(env_name, name, steps, seed, epsilon, env_params, params)
+            config, env = _resolve(env_name, name, steps, seed, epsilon, env_params, params)
             tasks.append((_record_path(Path("."), name, seed).stem, config))
+        # build the agent once: a bad parameter is refused here, before any run or file
+        make_agent(name, env.n_states, env.n_actions, env.model.gamma, env.r_max, seed=0,
+                   **config["agent_params"])  # fmt: skip
 
     bar = None
     if progress:

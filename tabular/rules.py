@@ -37,21 +37,59 @@ rule                            in code                                         
 :func:`distributional_mbie`     the mean of D.1's shifted target distribution    App. D.1
 ==============================  ===============================================  ==========
 
+Inputs (checked at the top of every rule, cheaply: the deep-RL layer calls the rules on every
+step, so no check reads an array's values or synchronises a device):
+
+* **Kinds.** An argument is a Python real number or an array of an array-API library (numpy,
+  torch, array-api-strict, ...). Anything else (a list, a string, a complex number, ``None``
+  where no default allows it) is refused with a ``TypeError`` naming the argument.
+* **Dtypes.** float32 and float64 arrays (and wider floats) are computed as given. Integer
+  and boolean arrays are promoted to their backend's default floating dtype (numpy and
+  array-api-strict: float64; torch: ``torch.get_default_dtype()``, float32 unless changed);
+  float16 and bfloat16 arrays to float32, and the rule computes in float32 (their own
+  precision would cost the sort-based rules digits). Python ``int`` and ``bool`` arguments
+  count as floats (``True`` is 1.0). Complex arrays are refused (``TypeError``). The result
+  then has the dtype the backend's promotion gives the (promoted) arguments, and always the
+  caller's namespace and device: array type in equals array type out.
+* **NaN and infinity.** A number on the host (a Python number or a numpy scalar) that is NaN
+  or infinite is refused with a ``ValueError`` naming the argument and the value. Array
+  entries are not inspected: a NaN entry makes every output entry that depends on it NaN,
+  and an infinite entry gives what IEEE arithmetic gives (the formula's limit where it has
+  one, e.g. ``knownness(inf, d0) = 0``; NaN where it is indeterminate, e.g. ``inf - inf``),
+  identically on numpy (the compiled path included), torch and array-api-strict. A rule
+  never turns a NaN into a finite number. :func:`doie_action` returns indices: a NaN value
+  counts as the largest (numpy's and torch's ``argmax``).
+* **Degenerate parameters.** A number on the host the formula divides by must be
+  positive (``d0`` of :func:`knownness`; ``gamma`` and ``v_max`` of :func:`vmi_weight`);
+  ``ValueError`` otherwise. :func:`cfn_priority` takes an update count below 1 (a state not
+  yet drawn) as 1. An array-valued divisor is not inspected: its entries must be positive
+  (a zero entry gives inf or NaN, as IEEE division does).
+* **Shapes.** The axis a rule reduces over (the next states of ``p`` and ``v``, the actions
+  of DOIE's ``q``, the ``d`` outputs of the coin-flip network) must exist and be non-empty:
+  a Python number, a 0-d array or an empty last axis there is refused with a ``ValueError``
+  naming the argument and its shape. Empty batches (a zero-length leading axis) are fine and
+  give an empty result of the batch's shape.
+
 The sort-based :func:`mbie_expectation` and :func:`distributional_mbie` use the standard's
 ``argsort(stable=True)``, ``take_along_axis`` and ``cumulative_sum`` (exact on every backend);
 on float64 numpy arrays :func:`mbie_expectation` runs the compiled kernels of
 :mod:`tabular.optimistic` instead (the fast path), and the tests check that both give the same
-numbers. The compiled whole-solve loops of :mod:`tabular._kernels` are these rules' compiled
-twins (numba cannot run array-API code); the tests check that they agree.
+numbers (with a NaN or infinite entry the compiled path hands the call to the array-API one, so
+that non-finite inputs give the same answer on every backend). The compiled whole-solve loops
+of :mod:`tabular._kernels` are these rules' compiled twins (numba cannot run array-API code);
+the tests check that they agree.
 """
 
 from __future__ import annotations
 
+import math
 from typing import Any
 
 import array_api_compat
 import numpy as np
 from array_api_compat import array_namespace
+
+from ._validation import _describe, check_last_axis, check_positive_number, real_input
 
 __all__ = [
     "namespace",
@@ -79,17 +117,33 @@ __all__ = [
 
 def namespace(*xs: Any) -> Any:
     """The array namespace of the array arguments (Python scalars and ``None`` ignored);
-    numpy's (array-api-compat's wrapper) when every argument is a Python scalar."""
+    numpy's (array-api-compat's wrapper) when every argument is a Python scalar.
+
+    ``TypeError`` naming the position of an argument that is neither an array nor a Python
+    scalar (a list, a string), or when the arrays come from several libraries.
+    """
     try:
         return array_namespace(*xs)
     except TypeError:
         if all(x is None or isinstance(x, (bool, int, float)) for x in xs):
             return array_api_compat.array_namespace(np.empty(0))
+        for i, x in enumerate(xs):
+            if x is None or isinstance(x, (bool, int, float)):
+                continue
+            try:
+                array_namespace(x)
+            except TypeError:
+                raise TypeError(
+                    f"argument {i} of namespace() must be an array or a Python scalar, got "
+                    f"{_describe(x)}"
+                ) from None
         raise
 
 
 def _as(xp: Any, x: Any, like: Any) -> Any:
-    """``x`` as an array of ``like``'s namespace, dtype and device (Python scalars too)."""
+    """``x`` as an array of ``like``'s namespace, dtype and device (Python scalars too).
+    ``like`` is floating (the rules promote their arguments first), so a Python-number
+    parameter is never truncated to an integer."""
     if isinstance(x, (bool, int, float)):
         return xp.asarray(x, dtype=like.dtype, device=array_api_compat.device(like))
     return x
@@ -106,8 +160,10 @@ def td_target(r: Any, v_next: Any, gamma: Any) -> Any:
     .. math:: y = r + \gamma\, V(s'), \qquad V(s') = \max_{a'} Q(s', a')
 
     In code: ``r + gamma * v_next``; ``gamma = 0`` at a terminal transition.
-    Shapes: any mutually broadcastable shapes.
+    Shapes: any mutually broadcastable shapes. Inputs as the module docstring says (integer,
+    boolean and float16 arrays promoted, NaN or infinite Python numbers refused).
     """
+    r, v_next, gamma = real_input(r, "r"), real_input(v_next, "v_next"), real_input(gamma, "gamma")
     return r + gamma * v_next
 
 
@@ -117,7 +173,9 @@ def q_learning_update(q: Any, target: Any, alpha: Any) -> Any:
     .. math:: Q \leftarrow (1 - \alpha)\,Q + \alpha\, y
 
     In code: ``q + alpha * (target - q)`` (the same value, one multiplication fewer).
+    Inputs as the module docstring says.
     """
+    q, target, alpha = real_input(q, "q"), real_input(target, "target"), real_input(alpha, "alpha")
     return q + alpha * (target - q)
 
 
@@ -131,8 +189,11 @@ def bbe_target(r: Any, v_next: Any, bonus: Any, gamma: Any) -> Any:
     passes ``gamma = 0`` (or ``v_next = 0``): the bonus is still added there, unlike VMI's
     optimism (:func:`vmi_target`).
 
-    Shapes: any mutually broadcastable shapes; returns the broadcast shape.
+    Shapes: any mutually broadcastable shapes; returns the broadcast shape. Inputs as the
+    module docstring says.
     """
+    r, v_next = real_input(r, "r"), real_input(v_next, "v_next")
+    bonus, gamma = real_input(bonus, "bonus"), real_input(gamma, "gamma")
     return r + bonus + gamma * v_next
 
 
@@ -147,8 +208,12 @@ def vmi_target(r: Any, v_next: Any, weight: Any, v_max: Any, gamma: Any) -> Any:
     and ``r + gamma * v_max``, hence at most ``V_MAX`` when ``v_next <= V_MAX`` and
     ``r <= (1 - gamma) V_MAX``; at a terminal transition (``gamma = 0``) it adds no optimism.
 
-    Shapes: any mutually broadcastable shapes; returns the broadcast shape.
+    Shapes: any mutually broadcastable shapes; returns the broadcast shape. Inputs as the
+    module docstring says.
     """
+    r, v_next = real_input(r, "r"), real_input(v_next, "v_next")
+    weight, v_max = real_input(weight, "weight"), real_input(v_max, "v_max")
+    gamma = real_input(gamma, "gamma")
     return r + gamma * (weight * v_max + (1.0 - weight) * v_next)
 
 
@@ -161,13 +226,19 @@ def vmi_weight(kappa: Any, bonus: Any, gamma: float, v_max: Any) -> Any:
     In code: ``clip(kappa / (gamma * v_max) * bonus, 0, 1)``. With this ``lambda`` the VMI
     update equals the BBE update with bonus ``kappa * B`` when ``V(s') = 0`` (Eq. 6.5);
     clipping keeps the target a convex combination (:func:`vmi_target`). ``gamma`` is the
-    scalar discount (``> 0``), not a per-sample one.
+    scalar discount (``> 0``), not a per-sample one, and ``v_max > 0``: as Python numbers
+    they are checked (``ValueError`` at 0, where ``lambda`` is infinite); as arrays they are
+    not inspected. Inputs otherwise as the module docstring says.
     """
+    kappa, bonus = real_input(kappa, "kappa"), real_input(bonus, "bonus")
+    gamma, v_max = real_input(gamma, "gamma"), real_input(v_max, "v_max")
+    check_positive_number(gamma, "gamma", "lambda = kappa / (gamma * v_max) divides by it")
+    check_positive_number(v_max, "v_max", "lambda = kappa / (gamma * v_max) divides by it")
     xp = namespace(kappa, bonus, v_max)
     lam = kappa / (gamma * v_max)
     w = lam * bonus
-    if isinstance(w, (int, float)):
-        return min(max(float(w), 0.0), 1.0)
+    if type(w) is float:  # every argument a Python number (numpy scalars stay numpy's)
+        return min(max(w, 0.0), 1.0)
     return xp.clip(w, 0.0, 1.0)
 
 
@@ -181,9 +252,26 @@ def q_plus(q: Any, knownness: Any, q_max: Any) -> Any:
     ``kappa = 0``). (Eq. 5.1's text claims ``Q_MAX >= Q*`` ensures ``Q+ >= Q``; that needs
     ``Q_MAX >= Q``, see ledger entry ``eq-5.1``.)
 
-    Shapes: ``q``, ``knownness`` and ``q_max`` broadcast (typically ``(..., A)``).
+    Shapes: ``q``, ``knownness`` and ``q_max`` broadcast (typically ``(..., A)``). Inputs as
+    the module docstring says.
     """
+    q, knownness = real_input(q, "q"), real_input(knownness, "knownness")
+    return _q_plus(q, knownness, real_input(q_max, "q_max"))
+
+
+def _q_plus(q: Any, knownness: Any, q_max: Any) -> Any:
     return knownness * q + (1.0 - knownness) * q_max
+
+
+def _action_axis(qp: Any, names: str) -> None:
+    """The broadcast ``Q+`` of DOIE's rules needs a non-empty last axis of actions."""
+    shape = getattr(qp, "shape", None)
+    if shape is None or len(shape) == 0 or shape[-1] == 0:
+        got = "()" if shape is None else str(tuple(shape))
+        raise ValueError(
+            f"{names} must broadcast to a shape (..., A) with A >= 1 actions on the last axis, "
+            f"got shape {got}"
+        )
 
 
 def doie_target(r: Any, q_next: Any, knownness_next: Any, q_max_next: Any, gamma: Any) -> Any:
@@ -195,18 +283,30 @@ def doie_target(r: Any, q_next: Any, knownness_next: Any, q_max_next: Any, gamma
     knownness is that of the *next* pairs ``(s', a')`` for every ``a'`` (Sec. 5.1: DOIE
     modulates only the next state's value, not the whole target).
 
-    Shapes: ``q_next``, ``knownness_next``, ``q_max_next`` ``(..., A)``; ``r`` and ``gamma``
-    broadcast against ``(...)``. Returns ``(...)``.
+    Shapes: ``q_next``, ``knownness_next``, ``q_max_next`` ``(..., A)``, ``A >= 1`` (an empty
+    or missing action axis is refused); ``r`` and ``gamma`` broadcast against ``(...)``.
+    Returns ``(...)``. Inputs otherwise as the module docstring says.
     """
+    r, gamma = real_input(r, "r"), real_input(gamma, "gamma")
+    q_next, q_max_next = real_input(q_next, "q_next"), real_input(q_max_next, "q_max_next")
+    knownness_next = real_input(knownness_next, "knownness_next")
     xp = namespace(q_next, knownness_next, q_max_next, r, gamma)
-    return r + gamma * xp.max(q_plus(q_next, knownness_next, q_max_next), axis=-1)
+    qp = _q_plus(q_next, knownness_next, q_max_next)
+    _action_axis(qp, "q_next, knownness_next and q_max_next")
+    return r + gamma * xp.max(qp, axis=-1)
 
 
 def doie_action(q: Any, knownness: Any, q_max: Any) -> Any:
     r"""DOIE's greedy action (thesis Eq. 5.3): ``argmax_a Q^+(s, a)``, with the knownness of
-    the current pairs ``(s, a)``; ties to the lowest action index. ``(..., A) -> (...)``."""
+    the current pairs ``(s, a)``; ties to the lowest action index, and a NaN value counts as
+    the largest. ``(..., A) -> (...)``, ``A >= 1`` (an empty or missing action axis is
+    refused). Inputs otherwise as the module docstring says."""
+    q, q_max = real_input(q, "q"), real_input(q_max, "q_max")
+    knownness = real_input(knownness, "knownness")
     xp = namespace(q, knownness, q_max)
-    return xp.argmax(q_plus(q, knownness, q_max), axis=-1)
+    qp = _q_plus(q, knownness, q_max)
+    _action_axis(qp, "q, knownness and q_max")
+    return xp.argmax(qp, axis=-1)
 
 
 def knownness(d_min: Any, d0: Any) -> Any:
@@ -215,8 +315,12 @@ def knownness(d_min: Any, d0: Any) -> Any:
     .. math:: \beta(d) = \frac{1}{1 + (d / d_0)^2}
 
     In code: ``1 / (1 + (d_min / d0) ** 2)``: 1 at distance 0, decaying to 0 like
-    ``(d0 / d)^2``. ``d0 > 0`` is the length scale.
+    ``(d0 / d)^2`` (``d_min = inf``, "nothing observed yet", gives 0). ``d0 > 0`` is the
+    length scale: a Python-number ``d0 <= 0`` is refused (``ValueError``); an array ``d0`` is
+    not inspected. Inputs otherwise as the module docstring says.
     """
+    d_min, d0 = real_input(d_min, "d_min"), real_input(d0, "d0")
+    check_positive_number(d0, "d0", "the length scale of the kernel")
     z = d_min / d0
     return 1.0 / (1.0 + z * z)
 
@@ -229,20 +333,22 @@ def optimistic_d_min(d_min: Any, eps: Any) -> Any:
     In code: ``max(d_min - eps, 0)``, where ``d_min`` is the distance to the nearest point of
     the covering set. Since every observed point lies within ``eps`` of the covering set,
     ``d_hat_min`` is at most the true distance, so ``knownness(d_hat_min) >= knownness``
-    (Eq. 5.10).
+    (Eq. 5.10). Inputs as the module docstring says.
     """
+    d_min, eps = real_input(d_min, "d_min"), real_input(eps, "eps")
     xp = namespace(d_min, eps)
     diff = d_min - eps
-    if isinstance(diff, (int, float)):
-        return max(float(diff), 0.0)
+    if type(diff) is float:  # both arguments Python numbers (numpy scalars stay numpy's)
+        return max(diff, 0.0)
     return xp.clip(diff, 0.0, None)
 
 
 def clip_target(y: Any, v_max: Any) -> Any:
     r"""Targets clipped at :math:`V_{MAX}` during bootstrapping (thesis chapter 6, footnote 3).
 
-    In code: ``min(y, v_max)``, elementwise.
+    In code: ``min(y, v_max)``, elementwise. Inputs as the module docstring says.
     """
+    y, v_max = real_input(y, "y"), real_input(v_max, "v_max")
     xp = namespace(y, v_max)
     if isinstance(y, (int, float)) and isinstance(v_max, (int, float)):
         return min(float(y), float(v_max))
@@ -256,8 +362,11 @@ def cfn_bonus(f: Any) -> Any:
     .. math:: \mathcal B(s) = \sqrt{\tfrac{1}{d}\,\|f_\phi(s)\|^2} \approx \frac{1}{\sqrt{N(s)}}
 
     In code: ``sqrt(mean(f ** 2, axis=-1))`` over the ``d`` coin-flip outputs, last axis.
-    ``(..., d) -> (...)``.
+    ``(..., d) -> (...)``, ``d >= 1`` (a number, a 0-d array or ``d = 0`` is refused). Inputs
+    otherwise as the module docstring says.
     """
+    f = real_input(f, "f")
+    check_last_axis(f, "f", "the d coin-flip outputs")
     xp = namespace(f)
     return xp.sqrt(xp.mean(f * f, axis=-1))
 
@@ -269,10 +378,24 @@ def cfn_priority(n_updates: Any, f: Any, alpha: float = 0.5) -> Any:
               + (1 - \alpha) \frac{1}{d}\|f_\phi(s)\|^2
 
     In code: ``alpha / n_updates + (1 - alpha) * mean(f ** 2, axis=-1)`` (``alpha = 0.5`` in
-    the thesis); ``n_updates >= 1``. ``n_updates (...)``, ``f (..., d) -> (...)``.
+    the thesis). ``n_updates (...)``, ``f (..., d) -> (...)``, ``d >= 1``.
+
+    A count below 1 (a state not yet drawn in a minibatch, ``n_updates = 0``) is taken as 1,
+    as :class:`deep.novelty.cfn.CFN` gives a new state its first priority, so the priority
+    stays finite; a negative count on the host (a number) is refused (``ValueError``). Inputs
+    otherwise as the module docstring says.
     """
+    n_updates, f = real_input(n_updates, "n_updates"), real_input(f, "f")
+    alpha = real_input(alpha, "alpha")
+    check_last_axis(f, "f", "the d coin-flip outputs")
     xp = namespace(n_updates, f)
-    return alpha / n_updates + (1.0 - alpha) * xp.mean(f * f, axis=-1)
+    if isinstance(n_updates, (float, np.generic)):
+        if n_updates < 0.0:
+            raise ValueError(f"n_updates = {float(n_updates)!r} is negative (a count of updates)")
+        n = max(n_updates, 1.0)
+    else:
+        n = xp.clip(n_updates, 1.0, None)
+    return alpha / n + (1.0 - alpha) * xp.mean(f * f, axis=-1)
 
 
 # --------------------------------------------------------------------------------------------
@@ -280,21 +403,45 @@ def cfn_priority(n_updates: Any, f: Any, alpha: float = 0.5) -> Any:
 # --------------------------------------------------------------------------------------------
 
 
+def _rows(p: Any, v: Any) -> tuple[Any, Any]:
+    """``p (..., S)`` and ``v (S,)`` or ``(..., S)`` checked: real, ``S >= 1``, same ``S``."""
+    p, v = real_input(p, "p"), real_input(v, "v")
+    S = check_last_axis(p, "p", "the next states s'")
+    n = check_last_axis(v, "v", "the values of the next states s'")
+    if n != S:
+        raise ValueError(
+            f"v has {n} next-state values (shape {tuple(v.shape)}) where p has S = {S} next "
+            f"states (shape {tuple(p.shape)})"
+        )
+    return p, v
+
+
 def expected_value(p: Any, v: Any) -> Any:
     r"""``sum_s' p[..., s'] v[..., s']``: the empirical expectation of Eq. 6.2.
 
     In code: ``p @ v`` for a shared ``v (S,)`` (one matrix product), ``sum(p * v, axis=-1)``
-    for per-row values. ``p (..., S)``, ``v (S,)`` or broadcastable ``(..., S)`` -> ``(...)``.
+    for per-row values. ``p (..., S)``, ``v (S,)`` or broadcastable ``(..., S)`` -> ``(...)``,
+    ``S >= 1`` (a number, a 0-d array, an empty next-state axis or a ``v`` of another length
+    is refused). Inputs otherwise as the module docstring says.
     """
+    p, v = _rows(p, v)
+    return _expected_value(p, v)
+
+
+def _expected_value(p: Any, v: Any) -> Any:
     xp = namespace(p, v)
     if v.ndim == 1:
+        if p.dtype != v.dtype:  # a matrix product does not promote on every backend (torch)
+            dtype = xp.result_type(p, v)
+            p, v = xp.astype(p, dtype), xp.astype(v, dtype)
         return p @ v
     return xp.sum(p * v, axis=-1)
 
 
 def empirical_expectation(r: Any, p: Any, v: Any, gamma: Any) -> Any:
     r"""The empirical MDP's backup (thesis Sec. 6.1.1): :func:`td_target` in expectation,
-    ``r + gamma * p @ v``. ``p (..., S)``; ``r``, ``gamma`` broadcast against ``(...)``."""
+    ``r + gamma * p @ v``. ``p (..., S)``; ``r``, ``gamma`` broadcast against ``(...)``.
+    Inputs as :func:`expected_value` and the module docstring say."""
     return td_target(r, expected_value(p, v), gamma)
 
 
@@ -337,17 +484,33 @@ def mbie_expectation(p: Any, v: Any, eps_t: Any, v_max: Any = None) -> Any:
     greedy rule of :func:`tabular.optimistic.optimistic_transition`), differentiable almost
     everywhere in ``p`` and ``v``.
 
-    Shapes: ``p (..., S)``, ``v (S,)`` or broadcastable ``(..., S)``, ``eps_t`` broadcastable
-    to ``(...)``; returns ``(...)``.
+    Shapes: ``p (..., S)``, ``v (S,)`` or broadcastable ``(..., S)``, ``S >= 1``, ``eps_t``
+    broadcastable to ``(...)``; ``v_max`` a number or a 0-d array; returns ``(...)``. Inputs
+    otherwise as :func:`expected_value` and the module docstring say; ``eps_t`` is meant in
+    ``[0, 2]`` (an array is not inspected).
     """
+    p, v = _rows(p, v)
+    eps_t = real_input(eps_t, "eps_t")
+    if v_max is not None:
+        v_max = real_input(v_max, "v_max")
+        if getattr(v_max, "ndim", 0) != 0:
+            raise ValueError(
+                f"v_max must be a number or a 0-d array, got shape {tuple(v_max.shape)}"
+            )
     xp = namespace(p, v, eps_t, v_max)
     if _is_numpy64(p, v, eps_t):
         # The compiled kernels of tabular.optimistic: the same numbers, one fused pass per row.
         from .optimistic import expectation_checked
 
-        return expectation_checked(
-            p, v, np.asarray(eps_t, dtype=np.float64), None if v_max is None else float(v_max)
-        )
+        eps = np.asarray(eps_t, dtype=np.float64)
+        vx = None if v_max is None else float(v_max)
+        out = expectation_checked(p, v, eps, vx)
+        # A NaN eps_t (or v_max) would read as 0 in the kernel's comparisons, and an infinite
+        # value's terms differ in how they cancel: non-finite inputs take the array-API path,
+        # so that they give the same answer on every backend. Finite p and v give a finite
+        # out (its dot product sums every p_i * v_i), so this reads O(rows), not the data.
+        if np.isfinite(out).all() and not np.isnan(eps).any() and (vx is None or math.isfinite(vx)):
+            return out
     return _mbie_expectation_sorted(xp, p, v, eps_t, v_max)
 
 
@@ -367,13 +530,15 @@ def _mbie_expectation_sorted(xp: Any, p: Any, v: Any, eps_t: Any, v_max: Any) ->
 
 def mbie_eb_expectation(r: Any, p: Any, v: Any, gamma: Any, bonus: Any) -> Any:
     r"""MBIE-EB's backup (thesis Sec. 6.1.2): :func:`bbe_target` in expectation over ``p``,
-    ``r + bonus + gamma * p @ v``. ``p (..., S)``; the rest broadcast against ``(...)``."""
+    ``r + bonus + gamma * p @ v``. ``p (..., S)``; the rest broadcast against ``(...)``.
+    Inputs as :func:`expected_value` and the module docstring say."""
     return bbe_target(r, expected_value(p, v), bonus, gamma)
 
 
 def vmi_expectation(r: Any, p: Any, v: Any, gamma: Any, weight: Any, v_max: Any) -> Any:
     r"""V_MAX interpolation's backup (thesis Eq. 6.3): :func:`vmi_target` in expectation,
-    ``r + gamma * (weight * v_max + (1 - weight) * p @ v)``."""
+    ``r + gamma * (weight * v_max + (1 - weight) * p @ v)``. Inputs as
+    :func:`expected_value` and the module docstring say."""
     return vmi_target(r, expected_value(p, v), weight, v_max, gamma)
 
 
@@ -391,8 +556,13 @@ def distributional_mbie(r: Any, p: Any, v: Any, gamma: Any, eps_t: Any, v_max: A
 
     (see :func:`tabular.backups.distributional_mbie_backup` for the printed Eq. D.3's
     discrepancies with this construction). Shapes: ``p (..., S)``, ``v`` broadcastable to
-    ``p``; ``r``, ``gamma``, ``eps_t``, ``v_max`` broadcast against ``(...)``.
+    ``p`` (``(S,)`` or ``(..., S)``, ``S >= 1``); ``r``, ``gamma``, ``eps_t``, ``v_max``
+    broadcast against ``(...)``. Inputs otherwise as :func:`expected_value` and the module
+    docstring say.
     """
+    p, v = _rows(p, v)
+    r, gamma = real_input(r, "r"), real_input(gamma, "gamma")
+    eps_t, v_max = real_input(eps_t, "eps_t"), real_input(v_max, "v_max")
     xp = namespace(r, p, v, gamma, eps_t, v_max)
     like = p
     r, gamma, eps_t, v_max = (_as(xp, x, like) for x in (r, gamma, eps_t, v_max))

@@ -34,12 +34,18 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
+from ._options import check_callable, check_path, show
+
 __all__ = [
     "BACKENDS", "SweepOutcome", "atomic_target", "canonical_json", "ignore_interrupts",
+    "shield_worker_starts", "dask_client",
     "make_dirs",
     "remove_empty", "run_sweep", "write_atomic"]
 
 BACKENDS = ("loky", "dask")
+
+#: The most local worker processes ``jobs`` may ask for (``-1`` asks for every core).
+MAX_JOBS = 1024
 
 
 def canonical_json(data: Any) -> str:
@@ -91,16 +97,18 @@ class SweepOutcome:
 
 
 def _check_tasks(tasks: Sequence[tuple[str, dict[str, Any]]]) -> list[tuple[str, dict]]:
+    if isinstance(tasks, (str, bytes, dict)) or not isinstance(tasks, (list, tuple)):
+        raise TypeError(f"tasks must be a list of (name, config) pairs, got {show(tasks)}")
     out = []
     seen: set[str] = set()
     for i, task in enumerate(tasks):
         if not (isinstance(task, tuple) and len(task) == 2):
-            raise ValueError(f"tasks[{i}] must be a (name, config) pair, got {task!r}")
+            raise ValueError(f"tasks[{i}] must be a (name, config) pair, got {show(task)}")
         name, config = task
         if not isinstance(name, str) or not name or "/" in name or name.startswith("."):
-            raise ValueError(f"tasks[{i}] name = {name!r} must be a non-empty file name")
+            raise ValueError(f"tasks[{i}] name = {show(name)} must be a non-empty file name")
         if name in seen:
-            raise ValueError(f"tasks[{i}] name = {name!r} is repeated")
+            raise ValueError(f"tasks[{i}] name = {show(name)} is repeated")
         if not isinstance(config, dict):
             raise ValueError(f"tasks[{i}] config must be a dict, got {type(config).__name__}")
         seen.add(name)
@@ -136,8 +144,44 @@ def ignore_interrupts() -> None:
     signal.signal(signal.SIGINT, signal.SIG_IGN)
 
 
-def _dask_client(client: Any, scheduler: str | None) -> tuple[Any, bool]:
-    """The client to submit to, and whether this call created it (then it closes it)."""
+def shield_worker_starts() -> None:
+    """Make loky start its worker processes with SIGINT ignored (installed once, idempotent).
+
+    A worker starts by importing numpy and the package, before its initializer
+    (:func:`ignore_interrupts`) runs: a Ctrl-C in that second would make it print a traceback
+    of its own. An ignored signal stays ignored through fork and exec, so loky's method that
+    forks the workers (``_adjust_process_count``) runs with SIGINT ignored for the
+    milliseconds it takes, when it runs on the main thread; a worker then ignores SIGINT from
+    its first instruction. (A worker that loky restarts later, from its own thread, is
+    covered by the initializer only.)"""
+    import threading
+
+    try:
+        from joblib.externals.loky.process_executor import ProcessPoolExecutor
+    except ImportError:  # pragma: no cover - joblib is a dependency
+        return
+    original = ProcessPoolExecutor._adjust_process_count
+    if getattr(original, "_ignores_sigint", False):
+        return
+
+    def adjust(self: Any) -> None:
+        if threading.current_thread() is not threading.main_thread():
+            return original(self)
+        handler = signal.signal(signal.SIGINT, signal.SIG_IGN)
+        try:
+            return original(self)
+        finally:
+            signal.signal(signal.SIGINT, handler)
+
+    adjust._ignores_sigint = True  # type: ignore[attr-defined]
+    ProcessPoolExecutor._adjust_process_count = adjust  # type: ignore[method-assign]
+
+
+def dask_client(client: Any, scheduler: str | None) -> tuple[Any, bool]:
+    """The dask client to submit to, and whether this call created it (then the caller closes
+    it): ``client`` itself, a new client of the scheduler at address ``scheduler`` (an
+    unreachable one is a ``ValueError`` naming it, after dask's connect timeout,
+    ``distributed.comm.timeouts.connect``), or the current client."""
     try:
         from dask.distributed import Client, get_client
     except ImportError as exc:  # pragma: no cover - dask is a test dependency
@@ -147,7 +191,10 @@ def _dask_client(client: Any, scheduler: str | None) -> tuple[Any, bool]:
     if client is not None:
         return client, False
     if scheduler is not None:
-        return Client(scheduler), True
+        try:
+            return Client(scheduler), True
+        except OSError as exc:  # unreachable (a timeout), refused, or not a scheduler
+            raise ValueError(f"scheduler = {scheduler!r}: cannot connect ({exc})") from None
     try:
         return get_client(), False
     except ValueError as exc:
@@ -189,12 +236,29 @@ def run_sweep(
         An existing client (``backend="dask"``; it is not closed afterwards).
     progress : callable ``(done, total)``, optional
         Called after each finished task (loaded ones count as done at the start).
+    config_key : str, optional
+        The record field that holds the configuration.
+
+    Every argument is checked before anything runs or is written: ``fn`` and ``progress``
+    callable, ``tasks`` a list or tuple of pairs, ``out`` ``None`` or a path, ``jobs`` an
+    integer in ``[1, MAX_JOBS]`` or ``-1`` (a ``bool`` is refused), ``backend`` one of
+    :data:`BACKENDS`, ``scheduler`` ``None`` or a non-empty string, ``config_key`` a non-empty
+    string; ``TypeError`` or ``ValueError`` naming the argument.
     """
+    check_callable(fn, "fn", optional=False)
     tasks = _check_tasks(tasks)
-    if backend not in BACKENDS:
-        raise ValueError(f"backend = {backend!r} is not one of {list(BACKENDS)}")
-    if isinstance(jobs, bool) or not isinstance(jobs, int) or jobs == 0 or jobs < -1:
-        raise ValueError(f"jobs = {jobs!r} must be a positive integer or -1")
+    if not isinstance(backend, str) or backend not in BACKENDS:
+        raise ValueError(f"backend = {show(backend)} is not one of {list(BACKENDS)}")
+    if (isinstance(jobs, bool) or not isinstance(jobs, int) or jobs == 0 or jobs < -1
+            or jobs > MAX_JOBS):  # fmt: skip
+        raise ValueError(f"jobs = {show(jobs)} must be a positive integer up to {MAX_JOBS} or -1")
+    if scheduler is not None and (not isinstance(scheduler, str) or not scheduler.strip()):
+        raise ValueError(f"scheduler = {show(scheduler)} must be an address such as "
+                         "'tcp://HOST:8786'")  # fmt: skip
+    check_callable(progress, "progress")
+    if not isinstance(config_key, str) or not config_key:
+        raise ValueError(f"config_key = {show(config_key)} must be a non-empty string")
+    check_path(out, "out")
     if backend == "loky" and (scheduler is not None or client is not None):
         raise ValueError("scheduler and client need backend='dask'")
     out_dir = None if out is None else Path(out)
@@ -263,7 +327,7 @@ def _sweep(fn, tasks, out_dir, jobs, backend, scheduler, client, progress, confi
         if backend == "dask":
             from dask.distributed import as_completed
 
-            c, owned = _dask_client(client, scheduler)
+            c, owned = dask_client(client, scheduler)
             futures: dict[Any, str] = {}
             try:
                 futures = {c.submit(fn, config, pure=False): name for name, config in todo}
@@ -283,6 +347,7 @@ def _sweep(fn, tasks, out_dir, jobs, backend, scheduler, client, progress, confi
             from joblib import Parallel, delayed, parallel_config
 
             with parallel_config(backend="loky", initializer=ignore_interrupts):
+                shield_worker_starts()
                 results = Parallel(n_jobs=jobs, return_as="generator_unordered")(
                     delayed(_named)(fn, name, config) for name, config in todo
                 )

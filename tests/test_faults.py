@@ -67,8 +67,9 @@ def test_explore_on_a_full_disk_names_the_file_and_the_option(small_fs, tmp_path
     out = fs / "ex"
     r = _run("explore", "--env", "riverswim", "--agents", "mbie,qlearning", "--steps", "300",
              "--seeds", "40", "--out", str(out), "--no-progress", tmp_path=tmp_path)
-    line = _one_line(r, "--out", str(out), "No space left on device")
-    assert "cannot write" in line
+    line = _one_line(r, "--out", "No space left on device", ".json' under --out")
+    assert "cannot write" in line and len(line) <= 200
+    assert str(out) in line or "..." in line  # the path, or its start and end
     _no_tmp(fs)
     for rec in out.glob("*.json"):  # what was written is whole
         json.loads(rec.read_text())

@@ -418,7 +418,7 @@ def test_figures_command_help_names_every_figure(capsys):
 
 
 @pytest.mark.parametrize("only", ["figure-4-2,no-such-figure", "no-such-figure", ","])
-def test_figures_command_rejects_an_unknown_only_name_naming_the_valid_ones(
+def test_figures_command_rejects_an_unknown_only_name_pointing_to_the_list(
     only, tmp_path, capsys
 ):
     from simlemma_app.cli import main
@@ -429,12 +429,16 @@ def test_figures_command_rejects_an_unknown_only_name_naming_the_valid_ones(
     assert stdout == ""
     lines = stderr.splitlines()
     assert len(lines) == 1, stderr
-    assert lines[0].startswith("simlemma figures: error: --only: ")
+    assert lines[0].startswith("simlemma figures: error: --only")
     if "no-such-figure" in only:
         assert "'no-such-figure'" in lines[0]
-        assert "'figure-4-2'" not in lines[0]  # only the unknown name is called unknown
-    valid = lines[0].partition("valid names: ")[2]
-    assert valid.split(", ") == list(fg.FIGURES)
+        # only the unknown name is called unknown (a known one may be offered as a close match)
+        assert "unknown figure name 'figure-4-2'" not in lines[0]
+    else:
+        assert "names no figure name" in lines[0]
+    # a pointer to where the names are listed, never the whole list (issue: short messages)
+    assert "simlemma figures --help" in lines[0] and len(lines[0]) < 200
+    assert not out.exists()
     assert not out.exists()  # nothing was computed or written
 
 
@@ -448,4 +452,6 @@ def test_figures_command_exits_2_on_an_unknown_only_name_as_a_script(tmp_path):
     )
     assert res.returncode == 2
     assert res.stderr.count("\n") == 1 and "'figure-4-3'" in res.stderr
-    assert all(name in res.stderr for name in fg.FIGURES)
+    # close matches and a pointer to the list, not the whole list
+    assert "simlemma figures --help" in res.stderr and len(res.stderr) < 200
+    assert sum(name in res.stderr for name in fg.FIGURES) <= 3

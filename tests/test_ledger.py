@@ -72,10 +72,12 @@ def test_check_command_runs_and_writes_report(tmp_path, capsys):
     assert "all statuses earned" in capsys.readouterr().out
 
 
-def test_check_only_unknown_id_lists_valid_ids(capsys):
+def test_check_only_unknown_id_points_to_the_list_of_valid_ids(capsys):
+    """The unknown id, a few close matches and the pointer, never every id (short messages)."""
     code = main(["check", "--only", "thm-99", "--no-report"])
     err = capsys.readouterr().err
-    assert code == 2 and "thm-99" in err and CLAIMS[0].id in err
+    assert code == 2 and "thm-99" in err and "simlemma check --list" in err
+    assert "thm-1" in err and len(err) < 200
 
 
 def test_dask_backend_gives_the_same_statuses():

@@ -13,6 +13,7 @@
 
 import torch
 
+from ._options import check_options
 from .base import NoveltyModule
 from .cfn import CFN
 from .discretized_counts import DiscretizedCounts
@@ -29,6 +30,7 @@ __all__ = [
     "Knownness",
     "MODULES",
     "make_novelty",
+    "check_options",
 ]
 
 #: name -> constructor ``(obs_shape, n_actions, seed, **options)``.

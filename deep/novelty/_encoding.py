@@ -44,7 +44,7 @@ def features(
     encoding: str,
 ) -> np.ndarray:
     """``(B, k + action_dim)`` float64 state-action vectors (trusted inputs)."""
-    s = obs.detach().reshape(obs.shape[0], -1).cpu().numpy().astype(np.float64)
+    s = obs.detach().flatten(1).cpu().numpy().astype(np.float64)  # B = 0 too
     a = actions.detach().cpu().numpy()
     if encoding == "index":
         e = (action_scale / max(n_actions - 1, 1)) * a.astype(np.float64)[:, None]

@@ -10,9 +10,8 @@ from dataclasses import dataclass
 import torch
 from torch import nn
 
-from tabular._validation import check_range, check_scalar_int
-
 from ._networks import default_network
+from ._options import count, flag, positive, widths
 from ._seeding import seeded_init
 
 __all__ = ["NetworkFactory", "OptimizerFactory", "TrainingOptions", "build_network", "make_adam"]
@@ -49,11 +48,11 @@ class TrainingOptions:
     ) -> TrainingOptions:
         """Validate at the boundary; each error names the argument and the value."""
         return cls(
-            hidden=tuple(check_scalar_int(h, f"hidden[{i}]", 1) for i, h in enumerate(hidden)),
-            conv=bool(conv),
-            lr=float(check_range(lr, "lr", 0.0, lo_open=True)),
-            batch_size=check_scalar_int(batch_size, "batch_size", 1),
-            capacity=check_scalar_int(capacity, "capacity", 1),
+            hidden=widths(hidden, "hidden"),
+            conv=flag(conv, "conv"),
+            lr=positive(lr, "lr"),
+            batch_size=count(batch_size, "batch_size"),
+            capacity=count(capacity, "capacity"),
         )
 
 

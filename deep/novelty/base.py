@@ -6,13 +6,22 @@ one), may learn (:meth:`NoveltyModule.update`), and saves its whole state
 (:meth:`NoveltyModule.state_dict`). Batches are rows:
 
 * ``obs``: a floating tensor ``(B, *obs_shape)`` (float32 in the deep layer), finite;
-* ``actions``: an int64 tensor ``(B,)`` with entries in ``[0, n_actions)``.
+* ``actions``: an integer tensor ``(B,)`` with entries in ``[0, n_actions)``.
 
 The public methods validate their arguments once (errors name the argument and the value) and
 then call the module's ``_observe`` / ``_bonus`` / ``_knownness`` on trusted tensors.
 :meth:`bonus` and :meth:`knownness` run under ``torch.no_grad()`` and reflect the module's
 current state: no cached value is ever returned. Outputs have the dtype of ``obs``, shape
 ``(B,)``.
+
+Inputs: ``B = 0`` (an empty batch) is valid everywhere: it observes nothing and answers with an
+empty tensor (``(0,)``, or ``(0, n_actions)`` for :meth:`NoveltyModule.knownness_all`).
+Integer and boolean observations are refused by name (``TypeError``: a count-like tensor
+passed as an observation is a caller's mistake, not a value to promote); float16 and
+bfloat16 ones are computed in the module's own precision (float32 networks, float64
+distances and counts) and answered in their dtype. NaN or infinite observations, a 0-d or
+wrongly shaped ``obs``, and boolean, floating, 0-d or out-of-range ``actions`` are refused
+with the argument, the entry or the shape in the message.
 
 ==========================================  ====================  ===========  ==========
 module                                      bonus                 knownness    learns

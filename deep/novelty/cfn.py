@@ -62,11 +62,12 @@ import torch
 from torch import nn
 
 from tabular import rules
-from tabular._validation import check_range, check_scalar_int
+from tabular._validation import check_scalar_int
 
 from ..sumtree import SumTree
 from ._learned import NetworkFactory, OptimizerFactory, TrainingOptions, build_network, make_adam
 from ._networks import zero_output_layer
+from ._options import count, factory, flag, positive, unit_interval, widths
 from ._running import RunningMeanVar
 from ._seeding import child_seeds, torch_generator
 from .base import NoveltyModule
@@ -112,6 +113,11 @@ class CFN(NoveltyModule):
         Eq. 3.5's weight in ``[0, 1]`` (thesis: 0.5).
     """
 
+    #: Constructor options and their checks (:mod:`deep.novelty._options`).
+    OPTIONS = {"d": count, "hidden": widths, "conv": flag, "network": factory, "lr": positive,
+               "optimizer": factory, "batch_size": count, "capacity": count, "prior": flag,
+               "prioritized": flag, "zero_coins": flag, "alpha": unit_interval}  # fmt: skip
+
     def __init__(
         self,
         obs_shape: tuple[int, ...],
@@ -132,14 +138,15 @@ class CFN(NoveltyModule):
         alpha: float = 0.5,
     ) -> None:
         super().__init__(obs_shape, n_actions)
-        self.d = check_scalar_int(d, "d", 1)
+        self.d = count(d, "d")
         opts = TrainingOptions.check(hidden, conv, lr, batch_size, capacity)
         self.hidden, self.conv, self.lr = opts.hidden, opts.conv, opts.lr
         self.batch_size, self.capacity = opts.batch_size, opts.capacity
-        self.alpha = float(check_range(alpha, "alpha", 0.0, 1.0))
-        self.use_prior = bool(prior)
-        self.prioritized = bool(prioritized)
-        self.zero_coins = bool(zero_coins)
+        self.alpha = unit_interval(alpha, "alpha")
+        self.use_prior = flag(prior, "prior")
+        self.prioritized = flag(prioritized, "prioritized")
+        self.zero_coins = flag(zero_coins, "zero_coins")
+        network, optimizer = factory(network, "network"), factory(optimizer, "optimizer")
 
         init_hat, init_prior, coin_seed, sample_seed = child_seeds(seed, 4)
         self.f_hat = build_network(network, opts, self.obs_shape, self.d, init_hat)
@@ -350,12 +357,20 @@ class CFN(NoveltyModule):
         if indices is None:
             idx = self.sample_indices()
         else:
-            idx = np.asarray(indices, dtype=np.int64).reshape(-1)
-            bad = (idx < 0) | (idx >= self._size)
-            if idx.size == 0 or bad.any():
+            idx = np.asarray(indices)
+            if idx.size == 0:
                 raise ValueError(
                     f"indices must be a non-empty set of buffer items in [0, {self._size}), "
-                    f"got {indices!r}"
+                    f"got an empty {type(indices).__name__}"
+                )
+            if idx.dtype == bool or not np.issubdtype(idx.dtype, np.integer):
+                raise TypeError(f"indices must be integers, got dtype {idx.dtype}")
+            idx = idx.astype(np.int64, copy=False).reshape(-1)
+            bad = (idx < 0) | (idx >= self._size)
+            if bad.any():
+                i = int(np.argmax(bad))
+                raise ValueError(
+                    f"indices[{i}] = {int(idx[i])} is outside the buffer items [0, {self._size})"
                 )
         idx_t = torch.from_numpy(idx)
         states = self._states[idx_t]

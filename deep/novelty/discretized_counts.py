@@ -37,11 +37,11 @@ from typing import Any
 import numpy as np
 import torch
 
-from tabular._validation import check_range
 from tabular.knownness import SCALE_DELTA, adaptive_scale
 
 from ._counts import count_bonus, count_knownness
 from ._encoding import check_bounds
+from ._options import bound, flag, optional_positive, positive
 from .base import NoveltyModule
 
 __all__ = ["DiscretizedCounts"]
@@ -75,6 +75,11 @@ class DiscretizedCounts(NoveltyModule):
     uses_actions = True
     has_knownness = True
 
+    #: Constructor options and their checks (:mod:`deep.novelty._options`).
+    OPTIONS = {"d0": positive, "low": bound, "high": bound, "adaptive": flag,
+               "action_scale": optional_positive, "m": positive, "delta": positive,
+               "rescale_every_batch": flag}  # fmt: skip
+
     def __init__(
         self,
         obs_shape: tuple[int, ...],
@@ -92,16 +97,13 @@ class DiscretizedCounts(NoveltyModule):
     ) -> None:
         super().__init__(obs_shape, n_actions)
         self.k = int(np.prod(self.obs_shape))
-        self.d0 = float(check_range(d0, "d0", 0.0, lo_open=True))
-        self.m = float(check_range(m, "m", 0.0, lo_open=True))
-        self.delta = float(check_range(delta, "delta", 0.0, lo_open=True))
-        self.action_scale = (
-            None
-            if action_scale is None
-            else float(check_range(action_scale, "action_scale", 0.0, lo_open=True))
-        )
-        self.adaptive = bool(adaptive)
-        self.rescale_every_batch = bool(rescale_every_batch)
+        self.d0 = positive(d0, "d0")
+        self.m = positive(m, "m")
+        self.delta = positive(delta, "delta")
+        self.action_scale = optional_positive(action_scale, "action_scale")
+        self.adaptive = flag(adaptive, "adaptive")
+        self.rescale_every_batch = flag(rescale_every_batch, "rescale_every_batch")
+        low, high = bound(low, "low"), bound(high, "high")
         bounds = check_bounds(low, high, self.k, self.adaptive)
         if bounds is None:
             self.origin, self.scale = np.zeros(self.k), np.ones(self.k)
@@ -138,7 +140,7 @@ class DiscretizedCounts(NoveltyModule):
 
     @staticmethod
     def _np(obs: torch.Tensor) -> np.ndarray:
-        return obs.detach().reshape(obs.shape[0], -1).cpu().numpy().astype(np.float64)
+        return obs.detach().flatten(1).cpu().numpy().astype(np.float64)  # B = 0 too
 
     @staticmethod
     def _add(table: dict[tuple[int, ...], int], keys: np.ndarray) -> None:

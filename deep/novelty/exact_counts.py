@@ -17,9 +17,8 @@ from typing import Any
 
 import torch
 
-from tabular._validation import check_range
-
 from ._counts import count_bonus, count_knownness
+from ._options import positive
 from .base import NoveltyModule
 
 __all__ = ["ExactCounts"]
@@ -42,6 +41,9 @@ class ExactCounts(NoveltyModule):
     uses_actions = True
     has_knownness = True
 
+    #: Constructor options and their checks (:mod:`deep.novelty._options`).
+    OPTIONS = {"m": positive}
+
     def __init__(
         self,
         obs_shape: tuple[int, ...],
@@ -54,7 +56,7 @@ class ExactCounts(NoveltyModule):
         if len(self.obs_shape) != 1:
             raise ValueError(f"obs_shape must be (S,) for one-hot states, got {self.obs_shape}")
         self.n_states = self.obs_shape[0]
-        self.m = float(check_range(m, "m", 0.0, lo_open=True))
+        self.m = positive(m, "m")
         self._n = torch.zeros((self.n_states, self.n_actions), dtype=torch.int64)
 
     @property

@@ -52,15 +52,17 @@ from scipy.spatial import cKDTree
 from scipy.spatial.distance import cdist
 
 from tabular import rules
-from tabular._validation import check_range, check_scalar_int
 from tabular.knownness import SCALE_DELTA, adaptive_scale
 
-from ._encoding import action_dim, check_bounds, check_encoding, features
+from ._encoding import ACTION_ENCODINGS, action_dim, check_bounds, features
+from ._options import bound, choice, count, flag, nonnegative, positive
 from .base import NoveltyModule
 
 __all__ = ["Knownness", "METHODS"]
 
 METHODS = ("kdtree", "cdist")
+_METHOD = choice(*METHODS)
+_ENCODING = choice(*ACTION_ENCODINGS)
 
 #: The kd-tree is rebuilt when its unindexed tail exceeds max(TAIL_MIN, n // TAIL_FRACTION).
 TAIL_MIN = 256
@@ -102,6 +104,12 @@ class Knownness(NoveltyModule):
     uses_actions = True
     has_knownness = True
 
+    #: Constructor options and their checks (:mod:`deep.novelty._options`).
+    OPTIONS = {"d0": positive, "eps": nonnegative, "action_scale": positive,
+               "action_encoding": _ENCODING, "low": bound, "high": bound, "adaptive": flag,
+               "rescale_every_batch": flag, "delta": positive, "method": _METHOD,
+               "chunk": count}  # fmt: skip
+
     def __init__(
         self,
         obs_shape: tuple[int, ...],
@@ -121,19 +129,18 @@ class Knownness(NoveltyModule):
         chunk: int = 1024,
     ) -> None:
         super().__init__(obs_shape, n_actions)
-        self.d0 = float(check_range(d0, "d0", 0.0, lo_open=True))
-        self.eps = float(check_range(eps, "eps", 0.0))
-        self.action_scale = float(check_range(action_scale, "action_scale", 0.0, lo_open=True))
-        self.action_encoding = check_encoding(action_encoding)
-        self.delta = float(check_range(delta, "delta", 0.0, lo_open=True))
-        if method not in METHODS:
-            raise ValueError(f"method must be one of {METHODS}, got {method!r}")
-        self.method = method
-        self.chunk = check_scalar_int(chunk, "chunk", 1)
+        self.d0 = positive(d0, "d0")
+        self.eps = nonnegative(eps, "eps")
+        self.action_scale = positive(action_scale, "action_scale")
+        self.action_encoding = _ENCODING(action_encoding, "action_encoding")
+        self.delta = positive(delta, "delta")
+        self.method = _METHOD(method, "method")
+        self.chunk = count(chunk, "chunk")
+        low, high = bound(low, "low"), bound(high, "high")
         self.k = int(np.prod(self.obs_shape))
         self.dim = self.k + action_dim(self.n_actions, self.action_encoding)
-        self.adaptive = bool(adaptive)
-        self.rescale_every_batch = bool(rescale_every_batch)
+        self.adaptive = flag(adaptive, "adaptive")
+        self.rescale_every_batch = flag(rescale_every_batch, "rescale_every_batch")
         bounds = check_bounds(low, high, self.k, self.adaptive)
         self.A = np.ones(self.dim)
         if bounds is not None:

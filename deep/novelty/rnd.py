@@ -34,9 +34,8 @@ from typing import Any
 import numpy as np
 import torch
 
-from tabular._validation import check_range, check_scalar_int
-
 from ._learned import NetworkFactory, OptimizerFactory, TrainingOptions, build_network, make_adam
+from ._options import count, factory, flag, positive, widths
 from ._running import RunningMeanVar
 from ._seeding import child_seeds
 from .base import NoveltyModule
@@ -73,6 +72,11 @@ class RND(NoveltyModule):
         Divide the bonus by the running std of the training minibatches' bonuses.
     """
 
+    #: Constructor options and their checks (:mod:`deep.novelty._options`).
+    OPTIONS = {"out_dim": count, "hidden": widths, "conv": flag, "network": factory,
+               "lr": positive, "optimizer": factory, "batch_size": count, "capacity": count,
+               "obs_clip": positive, "squared": flag, "normalize_bonus": flag}  # fmt: skip
+
     def __init__(
         self,
         obs_shape: tuple[int, ...],
@@ -92,13 +96,14 @@ class RND(NoveltyModule):
         normalize_bonus: bool = False,
     ) -> None:
         super().__init__(obs_shape, n_actions)
-        self.out_dim = check_scalar_int(out_dim, "out_dim", 1)
+        self.out_dim = count(out_dim, "out_dim")
         opts = TrainingOptions.check(hidden, conv, lr, batch_size, capacity)
         self.hidden, self.conv, self.lr = opts.hidden, opts.conv, opts.lr
         self.batch_size, self.capacity = opts.batch_size, opts.capacity
-        self.obs_clip = float(check_range(obs_clip, "obs_clip", 0.0, lo_open=True))
-        self.squared = bool(squared)
-        self.normalize_bonus = bool(normalize_bonus)
+        self.obs_clip = positive(obs_clip, "obs_clip")
+        self.squared = flag(squared, "squared")
+        self.normalize_bonus = flag(normalize_bonus, "normalize_bonus")
+        network, optimizer = factory(network, "network"), factory(optimizer, "optimizer")
 
         init_target, init_pred, sample_seed = child_seeds(seed, 3)
         self.target = build_network(
@@ -123,13 +128,17 @@ class RND(NoveltyModule):
         self._obs_std = torch.from_numpy(self.obs_stats.std().astype(np.float32))
 
     def normalize(self, obs: torch.Tensor) -> torch.Tensor:
-        """``clip((s - mu) / sigma, -c, c)`` with the current running statistics."""
+        """``clip((s - mu) / sigma, -c, c)`` with the current running statistics, float32
+        ``(B, *obs_shape)`` (``obs`` checked as :meth:`bonus` checks it)."""
+        return self._normalize(self._obs(obs))
+
+    def _normalize(self, obs: torch.Tensor) -> torch.Tensor:
         z = (obs.to(torch.float32) - self._obs_mean) / self._obs_std
         return torch.clamp(z, -self.obs_clip, self.obs_clip)
 
     def _error(self, obs: torch.Tensor) -> torch.Tensor:
         """The unnormalised bonus ``(B,)`` (with a gradient through the predictor)."""
-        z = self.normalize(obs)
+        z = self._normalize(obs)
         with torch.no_grad():
             target = self.target(z)
         sq = (self.predictor(z) - target) ** 2
@@ -168,7 +177,7 @@ class RND(NoveltyModule):
         if self._size == 0:
             return None
         idx = torch.from_numpy(self.rng.integers(0, self._size, size=self.batch_size))
-        z = self.normalize(self._states[idx])
+        z = self._normalize(self._states[idx])
         with torch.no_grad():
             target = self.target(z)
         sq = (self.predictor(z) - target) ** 2

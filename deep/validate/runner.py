@@ -29,7 +29,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-from tabular.sweep import canonical_json, run_sweep, write_atomic
+from tabular.sweep import canonical_json, make_dirs, remove_empty, run_sweep, write_atomic
 
 from . import EXPERIMENT_MODULES
 from .base import PROFILES, get
@@ -216,19 +216,30 @@ def validate(
     if out_dir is not None and out_dir.exists() and not out_dir.is_dir():
         raise ValueError(f"out = {str(out_dir)!r} exists and is not a directory")
     removed = 0
+    made: list[Path] = []
+    new_code_file = False
     if out_dir is not None:
         stale = stale_records(name, out_dir)
         if stale is not None:  # another version of the training code: these are not ours
             for p in sorted((out_dir / "records").glob("*.json")):
                 p.unlink()
                 removed += 1
-        out_dir.mkdir(parents=True, exist_ok=True)
+        made = make_dirs(out_dir)
         if stale is not None or _stored(out_dir) != code_fingerprint(name):
+            new_code_file = not (out_dir / CODE_FILE).exists()
             write_atomic(out_dir / CODE_FILE, _code_record(name))
     tasks = [(c["id"], c) for c in configs]
-    outcome = run_sweep(exp.run, tasks, out=None if out_dir is None else out_dir / "records",
-                        jobs=jobs, backend=backend, scheduler=scheduler, client=client,
-                        progress=progress)  # fmt: skip
+    try:
+        outcome = run_sweep(exp.run, tasks,
+                            out=None if out_dir is None else out_dir / "records", jobs=jobs,
+                            backend=backend, scheduler=scheduler, client=client,
+                            progress=progress)  # fmt: skip
+    except BaseException:  # interrupted or failed before any record: leave nothing behind
+        if out_dir is not None and new_code_file and not any(
+                (out_dir / "records").glob("*.json")):
+            (out_dir / CODE_FILE).unlink(missing_ok=True)
+            remove_empty(made)
+        raise
     measured = exp.summarize(outcome.records, profile)
     summary = {
         "experiment": exp.name,

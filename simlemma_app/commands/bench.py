@@ -545,17 +545,13 @@ def print_report(report: dict[str, Any]) -> None:
 
 
 def cmd_bench(args: argparse.Namespace) -> int:
-    from simlemma_app.cli import UsageError, output_file
+    from simlemma_app.cli import UsageError, names_option, output_file
     from tabular.sweep import write_atomic
 
     if args.repeat is not None and args.repeat < 1:
         raise UsageError(f"--repeat must be >= 1, got {args.repeat}")
-    only = None
-    if args.only:
-        only = [x.strip() for x in args.only.split(",")]
-        bad = [x for x in only if x not in SECTIONS]
-        if bad or not only:
-            raise UsageError(f"--only {args.only!r}: sections are {', '.join(SECTIONS)}")
+    # an empty or comma-only value is refused (it used to run every section)
+    only = names_option(args.only, "--only", list(SECTIONS), "section", "simlemma bench --help")
     for path, option in ((args.json, "--json"), (args.markdown, "--markdown")):
         if path:
             output_file(path, option)  # before the (long) run, not after it

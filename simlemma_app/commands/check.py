@@ -166,8 +166,10 @@ def run(args: argparse.Namespace) -> int:
             raise UsageError(
                 "--backend dask needs dask.distributed: pip install 'simlemma[dask]'"
             ) from exc
+        from tabular.sweep import dask_client
+
         client = (
-            Client(args.scheduler)
+            dask_client(None, args.scheduler)[0]
             if args.scheduler
             else Client(n_workers=args.jobs, threads_per_worker=1, dashboard_address=None)
         )

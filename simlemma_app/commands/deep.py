@@ -97,6 +97,9 @@ def cmd_run(args: argparse.Namespace) -> int:
     if args.env_arg:
         kw["env_kwargs"] = dict(args.env_arg)
     config = check_config(DQNConfig(**kw))  # before the progress bar: errors are one line
+    from deep.envs import make_env
+
+    make_env(config.env, **config.env_kwargs).close()  # the options' values, before the bar
     if args.out is not None:
         output_dir(args.out, "--out")  # before training, not after
     resume_note(args, "no record was written (a run does not resume: start it again)")

@@ -86,6 +86,11 @@ def cmd_validate(args: argparse.Namespace) -> int:
     output_dir(out, "--out")  # before any run
     resume_note(args, f"finished runs are kept in {out}/: the same command continues where it "
                 "stopped")
+    client = None
+    if args.backend == "dask":  # connect before the progress bar: an error is one line
+        from tabular.sweep import dask_client
+
+        client, _ = dask_client(None, args.scheduler)
     bar = None
     if not args.no_progress:
         from tqdm.auto import tqdm
@@ -100,11 +105,13 @@ def cmd_validate(args: argparse.Namespace) -> int:
 
     try:
         res = validate(args.name, args.profile, seeds=args.seeds, out=out, jobs=args.jobs,
-                       backend=args.backend, scheduler=args.scheduler,
+                       backend=args.backend, client=client,
                        progress=progress)  # fmt: skip
     finally:
         if bar is not None:
             bar.close()
+        if client is not None and args.scheduler is not None:
+            client.close()
     print_summary(res.summary)
     if not args.no_figure:
         from simlemma_app.figures.validation import write_validation_figure
