@@ -12,7 +12,7 @@ import math
 from typing import Any
 
 from simlemma_app._format import sig
-from simlemma_app.cli import UsageError, output_dir
+from simlemma_app.cli import UsageError, output_dir, resume_note
 
 HELP = """\
 rules (the target of every update; thesis Eq. 2.5, 2.7, 5.1-5.3, 6.4-6.5):
@@ -97,8 +97,12 @@ def cmd_run(args: argparse.Namespace) -> int:
     if args.env_arg:
         kw["env_kwargs"] = dict(args.env_arg)
     config = check_config(DQNConfig(**kw))  # before the progress bar: errors are one line
+    from deep.envs import make_env
+
+    make_env(config.env, **config.env_kwargs).close()  # the options' values, before the bar
     if args.out is not None:
         output_dir(args.out, "--out")  # before training, not after
+    resume_note(args, "no record was written (a run does not resume: start it again)")
     bar = None
     if not args.no_progress:
         from tqdm.auto import tqdm
