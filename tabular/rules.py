@@ -340,7 +340,9 @@ def optimistic_d_min(d_min: Any, eps: Any) -> Any:
     diff = d_min - eps
     if type(diff) is float:  # both arguments Python numbers (numpy scalars stay numpy's)
         return max(diff, 0.0)
-    return xp.clip(diff, 0.0, None)
+    # maximum, not clip: the same numbers (NaN propagates through both), and on numpy arrays
+    # array-api-compat's clip costs 15 us against 4 (the knownness query calls this per batch)
+    return xp.maximum(diff, xp.zeros_like(diff))
 
 
 def clip_target(y: Any, v_max: Any) -> Any:

@@ -3,9 +3,13 @@ these once; the internals trust their inputs. Each error names the argument and 
 
 from __future__ import annotations
 
+import numpy as np
 import torch
 
 from tabular._validation import check_scalar_int
+
+#: Floating dtypes whose CPU tensors numpy can view without a copy.
+_NUMPY_FLOATS = (torch.float16, torch.float32, torch.float64)
 
 __all__ = ["check_obs_shape", "check_obs", "check_actions"]
 
@@ -36,9 +40,12 @@ def check_obs(obs: object, obs_shape: tuple[int, ...], name: str = "obs") -> tor
         raise ValueError(
             f"{name} must have shape (B, {', '.join(map(str, obs_shape))}), got {tuple(obs.shape)}"
         )
-    finite = torch.isfinite(obs)
-    if not bool(finite.all()):
-        idx = _first_bad(~finite)
+    if obs.device.type == "cpu" and obs.dtype in _NUMPY_FLOATS:
+        ok = bool(np.isfinite(obs.detach().numpy()).all())  # a third of torch's time, small B
+    else:
+        ok = bool(torch.isfinite(obs).all())
+    if not ok:
+        idx = _first_bad(~torch.isfinite(obs))
         raise ValueError(f"{name}[{', '.join(map(str, idx))}] = {obs[idx].item()} is not finite")
     return obs
 
@@ -51,8 +58,13 @@ def check_actions(actions: object, batch: int, n_actions: int) -> torch.Tensor:
         raise TypeError(f"actions must be an integer tensor, got dtype {actions.dtype}")
     if tuple(actions.shape) != (batch,):
         raise ValueError(f"actions must have shape ({batch},), got {tuple(actions.shape)}")
-    bad = (actions < 0) | (actions >= n_actions)
-    if bool(bad.any()):
+    if actions.device.type == "cpu" and batch:
+        a = actions.numpy()
+        ok = bool(a.min() >= 0 and a.max() < n_actions)
+    else:
+        ok = not bool(((actions < 0) | (actions >= n_actions)).any())
+    if not ok:
+        bad = (actions < 0) | (actions >= n_actions)
         i = int(torch.argmax(bad.to(torch.uint8)))
         raise ValueError(f"actions[{i}] = {int(actions[i])} is outside [0, {n_actions})")
     return actions.to(torch.int64)

@@ -44,14 +44,16 @@ def features(
     encoding: str,
 ) -> np.ndarray:
     """``(B, k + action_dim)`` float64 state-action vectors (trusted inputs)."""
-    s = obs.detach().flatten(1).cpu().numpy().astype(np.float64)  # B = 0 too
+    s = obs.detach().flatten(1).cpu().numpy()  # B = 0 too
     a = actions.detach().cpu().numpy()
+    b, k = s.shape
+    out = np.zeros((b, k + action_dim(n_actions, encoding)))  # one array, filled in place
+    out[:, :k] = s
     if encoding == "index":
-        e = (action_scale / max(n_actions - 1, 1)) * a.astype(np.float64)[:, None]
+        np.multiply(a, action_scale / max(n_actions - 1, 1), out=out[:, k], casting="unsafe")
     else:
-        e = np.zeros((a.shape[0], n_actions))
-        e[np.arange(a.shape[0]), a] = action_scale / math.sqrt(2.0)
-    return np.concatenate([s, e], axis=1)
+        out[np.arange(b), k + a] = action_scale / math.sqrt(2.0)
+    return out
 
 
 def check_encoding(encoding: object) -> str:

@@ -171,7 +171,13 @@ class _Report:
     def target(self, text: str, measured: str, ok: bool, quick: bool = False) -> None:
         if quick:
             text += " (--quick: not the target size)"
-        self.targets.append({"target": text, "measured": measured, "pass": bool(ok)})
+        self.targets.append({"target": text, "measured": measured, "pass": bool(ok),
+                             "full_size": not quick})  # fmt: skip
+
+    def skip(self, text: str, why: str) -> None:
+        """A target that could not be measured here (its peer is not installed): SKIP."""
+        self.targets.append({"target": text, "measured": f"skipped ({why})", "pass": None,
+                             "full_size": False})  # fmt: skip
 
 
 # ------------------------------------------------------------------------------------- cases
@@ -395,7 +401,7 @@ def _solvers(rep: _Report, quick: bool, k: int) -> None:
     for c in res["cases"]:
         c.setdefault("median_seconds", c["seconds"])
         rep.cases.append(c)
-    rep.targets.extend(res["targets"])
+    rep.targets.extend({**t, "full_size": not quick} for t in res["targets"])
 
 
 def _threads(rep: _Report) -> dict[str, Any]:
@@ -427,31 +433,28 @@ def _deep(rep: _Report, quick: bool, k: int) -> None:
 SECTIONS = ("dense", "sparse", "planning", "solve", "explore", "commands", "threads", "deep")
 
 
-def run(quick: bool = False, repeat: int | None = None,
-        only: list[str] | None = None) -> dict[str, Any]:  # fmt: skip
-    """Run the benchmark; returns ``{"machine", "settings", "cases", "targets", "threads"}``."""
+def run(quick: bool = False, repeat: int | None = None, only: list[str] | None = None,
+        on_section: Callable[[dict[str, Any]], None] | None = None) -> dict[str, Any]:
+    """Run the benchmark; returns ``{"machine", "settings", "cases", "targets", "threads",
+    "sections"}``. ``on_section``, when given, is called as each section finishes with its
+    entry of ``sections``: ``{"section", "seconds", "targets", "failed", "load_average"}``
+    (so that a slow machine shows progress as it goes)."""
     k = repeat or (3 if quick else 7)
     chosen = list(SECTIONS) if only is None else only
     info = machine()
     rep = _Report()
     threads: dict[str, Any] = {}
+    sections: list[dict[str, Any]] = []
     for name in chosen:
-        if name == "dense":
-            _dense(rep, quick, k)
-        elif name == "sparse":
-            _sparse(rep, quick, k)
-        elif name == "planning":
-            _planning(rep, quick, k)
-        elif name == "solve":
-            _solvers(rep, quick, k)
-        elif name == "explore":
-            _explore(rep, quick)
-        elif name == "commands":
-            _commands(rep, quick)
-        elif name == "threads":
-            threads = _threads(rep)
-        elif name == "deep":
-            _deep(rep, quick, k)
+        t0, n0 = time.perf_counter(), len(rep.targets)
+        threads = _section(name, rep, quick, k) or threads
+        new = rep.targets[n0:]
+        entry = {"section": name, "seconds": time.perf_counter() - t0, "targets": len(new),
+                 "failed": sum(t["pass"] is False for t in new),
+                 "load_average": list(os.getloadavg())}  # fmt: skip
+        sections.append(entry)
+        if on_section is not None:
+            on_section(entry)
     info["load_average_end"] = list(os.getloadavg())
     from tabular import optimistic
 
@@ -465,7 +468,22 @@ def run(quick: bool = False, repeat: int | None = None,
         "cases": rep.cases,
         "targets": rep.targets,
         "threads": threads,
+        "sections": sections,
     }
+
+
+def _section(name: str, rep: _Report, quick: bool, k: int) -> dict[str, Any] | None:
+    """Run one section; the threads section returns its break-even table."""
+    if name == "threads":
+        return _threads(rep)
+    runs: dict[str, Callable[[], None]] = {
+        "dense": lambda: _dense(rep, quick, k), "sparse": lambda: _sparse(rep, quick, k),
+        "planning": lambda: _planning(rep, quick, k), "solve": lambda: _solvers(rep, quick, k),
+        "explore": lambda: _explore(rep, quick), "commands": lambda: _commands(rep, quick),
+        "deep": lambda: _deep(rep, quick, k),
+    }  # fmt: skip
+    runs[name]()
+    return None
 
 
 # ------------------------------------------------------------------------------------ output
@@ -555,13 +573,23 @@ def cmd_bench(args: argparse.Namespace) -> int:
     for path, option in ((args.json, "--json"), (args.markdown, "--markdown")):
         if path:
             output_file(path, option)  # before the (long) run, not after it
-    report = run(quick=args.quick, repeat=args.repeat, only=only)
+    report = run(quick=args.quick, repeat=args.repeat, only=only, on_section=_progress_line)
     print_report(report)
     if args.json:
         write_atomic(args.json, json.dumps(report, indent=2) + "\n")
     if args.markdown:
         write_atomic(args.markdown, to_markdown(report))
-    return 0
+    # exit 1 only for a target measured at its full size (--quick marks its own as not)
+    return int(any(t["pass"] is False and t["full_size"] for t in report["targets"]))
+
+
+def _progress_line(entry: dict[str, Any]) -> None:
+    """One line on stderr as a section finishes: its time, its verdicts, the load average."""
+    verdicts = (f"{entry['targets']} target{'s' if entry['targets'] != 1 else ''}, "
+                f"{entry['failed']} failed" if entry["targets"] else "no target")
+    load = ", ".join(f"{x:.2f}" for x in entry["load_average"])
+    print(f"bench: {entry['section']} finished in {_seconds(entry['seconds'])} ({verdicts}; "
+          f"load average {load})", file=sys.stderr, flush=True)  # fmt: skip
 
 
 def register(sub: Any) -> None:

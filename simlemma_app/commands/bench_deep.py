@@ -1,18 +1,22 @@
 """The deep-RL layer's performance targets (``simlemma bench --only deep``), on one torch thread.
 
-* **Loop speed.** ``deep.dqn.train`` with CFN bonuses (rule BBE) on the 8 x 8 visual gridworld
-  (16 x 16 images), batch 64, MLPs 2 x 256 for the Q-network and for CFN, one DQN update and one
-  CFN update every 4 environment steps, training from step 64 on; against a *bare loop*: plain
-  torch running only those two updates (the double-DQN update with its target network, and the
-  CFN regression with its prior's forward pass) on fixed tensors of the same shapes, with the
-  same optimisers (fused Adam). The two are timed alternately (A B A B), best of ``k``.
-  Reported: environment steps per second; the loop's own overhead, ``1 - networks / total``,
-  where ``networks`` is the time inside the networks' forward, backward and optimizer steps
-  (acting, targets, bonuses, both updates; ``timings["networks"]`` of ``train``); and the
-  loop's cost per 4 steps against one bare pair of updates.
+* **Loop speed.** ``deep.dqn.train`` on the 8 x 8 visual gridworld (16 x 16 images), batch 64,
+  MLPs 2 x 256 (Q-network and CFN), one DQN update (and one CFN update) every 4 environment
+  steps, training from step 64 on, in three configurations timed in turn (A B C A B C), best of
+  ``k``: plain double DQN, DQN + CFN bonuses (rule BBE), and plain DQN without double targets;
+  beside them stable-baselines3's DQN on the same environment and hyperparameters (its DQN is
+  not double), when it is installed (``pip install --no-deps stable-baselines3 pandas``, which
+  leaves torch 2.13.0 alone; SKIP otherwise), and a *bare pair*: plain torch running only one
+  DQN and one CFN update on fixed tensors of the same shapes, with the same optimisers. Targets:
+  DQN + CFN at least 0.7x the plain DQN's steps per second (the old absolute target of 1,000
+  steps/s with CFN sat at the bare pair's ceiling and is withdrawn), plain DQN at least 1.5x
+  SB3's, and the CFN loop's own overhead, ``1 - networks / total``, where ``networks`` is the
+  time inside the networks' forward, backward and optimizer steps (``timings["networks"]``).
 * **Knownness query.** ``Knownness.knownness`` of a batch of 64 state-action pairs of the point
   maze (2-D states, 4 actions) against 10,000 stored points (``eps = 0``), through the public
-  method (validation included), for both nearest-neighbour methods.
+  method (validation included), for both nearest-neighbour methods, against scipy's
+  ``cKDTree.query`` alone on the same scaled points and queries (the floor), interleaved.
+  Target: at most 1.5x the floor.
 * **Memory.** The peak resident memory of ``simlemma deep run`` for 100,000 steps with CFN on the
   visual gridworld, a separate process (``os.wait4``'s ``ru_maxrss``).
 """
@@ -29,9 +33,10 @@ from typing import Any
 import numpy as np
 
 TARGETS = {
-    "deep_steps_per_second": 1000.0,  # DQN + CFN on the visual gridworld, one core
+    "cfn_over_plain": 0.7,  # DQN + CFN steps/s over the plain DQN's, same configuration
+    "plain_over_sb3": 1.5,  # plain DQN steps/s over stable-baselines3's DQN, same settings
     "deep_overhead": 0.25,  # the loop's share of time outside the networks
-    "knownness_query_ms": 1.0,  # 64 queries against 10,000 points
+    "knownness_over_kdtree": 1.5,  # 64 queries against 10,000 points, over cKDTree.query
     "deep_peak_mb": 1024.0,  # peak RSS of a 100,000-step run
 }
 
@@ -75,63 +80,120 @@ def _bare_pair(obs_dim: int, n_actions: int, d: int = 20):
     return step
 
 
+def _sb3_dqn(config: Any) -> Any:
+    """stable-baselines3's DQN with ``config``'s environment and hyperparameters (its DQN is
+    not double: compare with ``double=False``), or ``None`` when SB3 is not installed."""
+    try:
+        from stable_baselines3 import DQN
+    except ImportError:
+        return None
+    import torch
+
+    from deep.envs import make_env
+
+    env = make_env(config.env, **config.env_kwargs)
+    return DQN(
+        "MlpPolicy", env, learning_rate=config.lr, buffer_size=config.buffer_size,
+        learning_starts=config.learning_starts, batch_size=config.batch_size,
+        gamma=config.gamma, train_freq=config.train_every, gradient_steps=1,
+        target_update_interval=config.target_every,
+        exploration_fraction=config.eps_decay / config.steps,
+        exploration_initial_eps=config.eps_start, exploration_final_eps=config.eps_end,
+        max_grad_norm=config.grad_clip, seed=config.seed, device="cpu", verbose=0,
+        policy_kwargs={"net_arch": list(config.hidden), "optimizer_class": torch.optim.Adam,
+                       "optimizer_kwargs": {"eps": config.adam_eps}},
+    )  # fmt: skip
+
+
 def _loop_speed(rep: Any, quick: bool, k: int) -> None:
+    """Plain DQN, DQN + CFN and (when installed) stable-baselines3's DQN on the same
+    configuration, timed in turn (A B C A B C), best of ``k``; the bare pair of updates
+    beside them."""
     import torch
 
     from deep.dqn import DQNConfig, train
 
     steps = 800 if quick else 6_000
-    config = DQNConfig(env="visual-gridworld", rule="bbe", novelty="cfn", kappa=0.1,
-                       steps=steps, learning_starts=BATCH, batch_size=BATCH, hidden=HIDDEN,
-                       train_every=EVERY, novelty_every=EVERY, seed=0)  # fmt: skip
+    base = dict(env="visual-gridworld", steps=steps, learning_starts=BATCH, batch_size=BATCH,
+                hidden=HIDDEN, train_every=EVERY, novelty_every=EVERY, seed=0)  # fmt: skip
+    configs = {
+        "plain": DQNConfig(**base),
+        "cfn": DQNConfig(**base, rule="bbe", novelty="cfn", kappa=0.1),
+        "plain, not double": DQNConfig(**base, double=False),
+    }
     n_pairs = 200 if quick else 500
     bare = _bare_pair(256, 4)
-    loop_t: list[tuple[float, float]] = []  # (total, networks)
+    runs: dict[str, list[tuple[float, float]]] = {name: [] for name in configs}
+    sb3_t: list[float] = []
     bare_t: list[float] = []
     threads = torch.get_num_threads()
     torch.set_num_threads(1)
     try:
-        for _ in range(20):  # warm-up of both
+        for _ in range(20):  # warm-up of every contestant
             bare()
-        train(DQNConfig(**{**config.to_dict(), "hidden": HIDDEN, "steps": 300}))
+        for c in configs.values():
+            train(DQNConfig(**{**c.to_dict(), "steps": 300}))
+        have_sb3 = _sb3_dqn(configs["plain, not double"]) is not None
         for _ in range(k):
-            timings: dict[str, float] = {}
-            train(config, timings=timings)
-            loop_t.append((timings["total"], timings["networks"]))
+            for name, c in configs.items():
+                timings: dict[str, float] = {}
+                train(c, timings=timings)
+                runs[name].append((timings["total"], timings["networks"]))
+            if have_sb3:
+                model = _sb3_dqn(configs["plain, not double"])  # built outside the timing
+                t0 = time.perf_counter()
+                model.learn(total_timesteps=steps)
+                sb3_t.append(time.perf_counter() - t0)
             t0 = time.perf_counter()
             for _ in range(n_pairs):
                 bare()
             bare_t.append((time.perf_counter() - t0) / n_pairs)
     finally:
         torch.set_num_threads(threads)
-    best = min(loop_t)
-    total, networks = best
-    sps = steps / total
-    overhead = 1.0 - networks / total
+    best = {name: min(t) for name, t in runs.items()}
+    sps = {name: steps / t[0] for name, t in best.items()}
+    for name, label in (("plain", "plain DQN (double)"), ("cfn", "DQN + CFN (BBE)"),
+                        ("plain, not double", "plain DQN (not double, as SB3's)")):
+        total, networks = best[name]
+        median = float(np.median([t for t, _ in runs[name]]))
+        rep.case("deep", 64, 4, f"{label}, visual gridworld, best of {k}", (total, median),
+                 steps, f"{sps[name]:,.0f} steps/s; networks {networks:.2f} s; overhead "
+                 f"{1.0 - networks / total:.0%}")  # fmt: skip
     pair = min(bare_t)
+    total, networks = best["cfn"]
+    overhead = 1.0 - networks / total
     per_cycle = total / ((steps - BATCH) / EVERY)
-    median = float(np.median([t for t, _ in loop_t]))
-    rep.case("deep", 64, 4, f"DQN + CFN loop (BBE), visual gridworld, best of {k}",
-             (total, median), steps, f"{sps:,.0f} steps/s; networks {networks:.2f} s; "
-             f"overhead {overhead:.0%}")  # fmt: skip
     rep.case("deep", 64, 4, "bare torch: one DQN + one CFN update", (pair, float(np.median(
-        bare_t))), 1, f"{1 / pair:,.0f} pairs/s; loop per 4 steps {per_cycle * 1e3:.2f} ms = "
-        f"{per_cycle / pair:.2f}x one bare pair")  # fmt: skip
+        bare_t))), 1, f"{1 / pair:,.0f} pairs/s; DQN + CFN per 4 steps {per_cycle * 1e3:.2f} "
+        f"ms = {per_cycle / pair:.2f}x one bare pair")  # fmt: skip
+    ratio = sps["cfn"] / sps["plain"]
     rep.target(
-        f"DQN + CFN, batch 64, MLP 2x256, updates every 4 steps, one core: >= "
-        f"{TARGETS['deep_steps_per_second']:,.0f} steps/s (bare pair {1 / pair:,.0f}/s, so at "
-        f"most {4 / pair:,.0f} steps/s with no overhead)",
-        f"{sps:,.0f} steps/s", sps >= TARGETS["deep_steps_per_second"], quick,
+        f"DQN + CFN >= {TARGETS['cfn_over_plain']:g}x the plain DQN's steps/s (batch 64, MLP "
+        f"2x256, updates every 4 steps, one core; plain {sps['plain']:,.0f} steps/s)",
+        f"{ratio:.2f}x ({sps['cfn']:,.0f} steps/s)", ratio >= TARGETS["cfn_over_plain"], quick,
     )  # fmt: skip
     rep.target(
-        f"the loop's own overhead (outside the networks' forward, backward and optimizer "
-        f"steps) <= {TARGETS['deep_overhead']:.0%}",
+        f"the DQN + CFN loop's own overhead (outside the networks' forward, backward and "
+        f"optimizer steps) <= {TARGETS['deep_overhead']:.0%}",
         f"{overhead:.1%}", overhead <= TARGETS["deep_overhead"], quick,
     )  # fmt: skip
+    text = (f"plain DQN >= {TARGETS['plain_over_sb3']:g}x stable-baselines3's DQN, same "
+            "environment and hyperparameters (both not double)")
+    if sb3_t:
+        t = min(sb3_t)
+        rep.case("deep", 64, 4, f"stable-baselines3 DQN, visual gridworld, best of {k}",
+                 (t, float(np.median(sb3_t))), steps, f"{steps / t:,.0f} steps/s")
+        r = sps["plain, not double"] * t / steps
+        rep.target(text, f"{r:.2f}x ({steps / t:,.0f} steps/s)",
+                   r >= TARGETS["plain_over_sb3"], quick)  # fmt: skip
+    else:
+        rep.skip(text, "stable-baselines3 not installed (pip install --no-deps "
+                       "stable-baselines3 pandas)")
 
 
 def _knownness(rep: Any, quick: bool, k: int) -> None:
     import torch
+    from scipy.spatial import cKDTree
 
     from deep.novelty import Knownness
 
@@ -143,27 +205,44 @@ def _knownness(rep: Any, quick: bool, k: int) -> None:
     q_acts = torch.as_tensor(gen.integers(0, 4, BATCH))
     threads = torch.get_num_threads()
     torch.set_num_threads(1)
+    reps = 200 if quick else 2_000
+
+    def per_call(fn: Any) -> float:
+        t0 = time.perf_counter()
+        for _ in range(reps):
+            fn()
+        return (time.perf_counter() - t0) / reps
+
     try:
+        mods = {}
         for method in ("kdtree", "cdist"):
-            mod = Knownness((2,), 4, d0=0.1, eps=0.0, low=0.0, high=1.0, method=method)
-            mod.observe(obs, acts)
-            mod.knownness(q_obs, q_acts)  # builds the index
-            reps = 200 if quick else 2_000
-            times = []
-            for _ in range(k):
-                t0 = time.perf_counter()
-                for _ in range(reps):
-                    mod.knownness(q_obs, q_acts)
-                times.append((time.perf_counter() - t0) / reps)
-            t = (min(times), float(np.median(times)))
-            rep.case("deep", len(mod), 4, f"knownness query, {method}", t, BATCH,
-                     f"{BATCH} queries against {len(mod):,} points")  # fmt: skip
-            if method == "kdtree":
-                rep.target(
-                    f"knownness of 64 queries against 10,000 points <= "
-                    f"{TARGETS['knownness_query_ms']:g} ms (the default kd-tree)",
-                    f"{t[0] * 1e3:.3f} ms", t[0] * 1e3 <= TARGETS["knownness_query_ms"], quick,
-                )  # fmt: skip
+            mods[method] = Knownness((2,), 4, d0=0.1, eps=0.0, low=0.0, high=1.0,
+                                     method=method)  # fmt: skip
+            mods[method].observe(obs, acts)
+            mods[method].knownness(q_obs, q_acts)  # builds the index
+        # the floor: scipy's cKDTree.query alone, on the same scaled points and queries
+        mod = mods["kdtree"]
+        tree = cKDTree(mod.points * mod.A)
+        y = mod.features(q_obs, q_acts) * mod.A
+        times: dict[str, list[float]] = {"kdtree": [], "cdist": [], "floor": []}
+        for _ in range(k):  # interleaved: A B C A B C
+            for method, m in mods.items():
+                times[method].append(per_call(lambda m=m: m.knownness(q_obs, q_acts)))
+            times["floor"].append(per_call(lambda: tree.query(y, k=1)))
+        for method in ("kdtree", "cdist"):
+            t = (min(times[method]), float(np.median(times[method])))
+            rep.case("deep", len(mods[method]), 4, f"knownness query, {method}", t, BATCH,
+                     f"{BATCH} queries against {len(mods[method]):,} points")  # fmt: skip
+        floor = min(times["floor"])
+        rep.case("deep", len(mod), 4, "scipy cKDTree.query alone (the floor)",
+                 (floor, float(np.median(times["floor"]))), BATCH, "same points and queries")
+        ratio = min(times["kdtree"]) / floor
+        rep.target(
+            f"knownness of 64 queries against 10,000 points (public method, validation "
+            f"included) <= {TARGETS['knownness_over_kdtree']:g}x scipy cKDTree.query alone",
+            f"{ratio:.2f}x ({min(times['kdtree']) * 1e6:.0f} us against {floor * 1e6:.0f} us)",
+            ratio <= TARGETS["knownness_over_kdtree"], quick,
+        )  # fmt: skip
     finally:
         torch.set_num_threads(threads)
 

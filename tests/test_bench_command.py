@@ -1,0 +1,54 @@
+"""``simlemma bench`` reports as it goes (one line per finished section, with its time and the
+load average) and exits non-zero only for a target measured at its full size that fails."""
+
+from __future__ import annotations
+
+import re
+
+import pytest
+
+from simlemma_app.cli import main
+from simlemma_app.commands import bench
+
+
+def test_each_section_reports_one_line_as_it_finishes(capsys):
+    assert main(["bench", "--quick", "--only", "threads,planning", "--repeat", "1"]) == 0
+    err = capsys.readouterr().err.splitlines()
+    lines = [x for x in err if x.startswith("bench: ")]
+    assert [x.split()[1] for x in lines] == ["threads", "planning"]
+    pattern = r"bench: \w+ finished in [\d.]+ \w+ \(.*; load average [\d.]+, [\d.]+, [\d.]+\)"
+    assert all(re.fullmatch(pattern, x) for x in lines), lines
+
+
+def test_the_sections_are_reported_to_the_caller_in_order():
+    seen = []
+    report = bench.run(quick=True, repeat=1, only=["threads"], on_section=seen.append)
+    assert [e["section"] for e in seen] == ["threads"] == [e["section"]
+                                                           for e in report["sections"]]
+    assert seen[0]["seconds"] > 0 and len(seen[0]["load_average"]) == 3
+
+
+def _fake_report(targets):
+    return {"machine": {}, "settings": {"quick": True, "best_of": 1, "sections": []},
+            "cases": [], "targets": targets, "threads": {}, "sections": []}
+
+
+@pytest.mark.parametrize("targets, code", [
+    ([{"target": "a", "measured": "1", "pass": False, "full_size": False}], 0),
+    ([{"target": "a", "measured": "1", "pass": True, "full_size": True}], 0),
+    ([{"target": "a", "measured": "1", "pass": False, "full_size": True}], 1),
+    ([{"target": "a", "measured": "1", "pass": True, "full_size": False},
+      {"target": "b", "measured": "1", "pass": False, "full_size": True}], 1),
+])  # fmt: skip
+def test_only_a_full_size_failure_makes_the_exit_status_non_zero(targets, code, monkeypatch,
+                                                                 capsys):
+    monkeypatch.setattr(bench, "run", lambda **kw: _fake_report(targets))
+    monkeypatch.setattr(bench, "print_report", lambda report: None)
+    assert main(["bench", "--quick"]) == code
+
+
+def test_quick_targets_are_never_full_size():
+    rep = bench._Report()
+    rep.target("x", "1", False, quick=True)
+    rep.target("y", "1", False, quick=False)
+    assert [t["full_size"] for t in rep.targets] == [False, True]
