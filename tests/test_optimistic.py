@@ -6,6 +6,7 @@ path, and through the "reduces to" identities (pessimistic = optimistic of ``-v`
 variant = the plain one on augmented values, ``eps_t = 0`` returns ``p_hat``).
 """
 
+import importlib.util
 import json
 
 import numpy as np
@@ -512,15 +513,19 @@ def test_bench_quick_runs_and_writes_json(tmp_path, capsys):
 
 
 def test_bench_quick_reports_the_deep_targets(tmp_path):
-    """The deep section measures its four targets (timings are not asserted)."""
+    """The deep section measures its five targets (timings are not asserted); the SB3 one
+    is SKIP when stable-baselines3 is not installed."""
     pytest.importorskip("torch")
     from simlemma_app.cli import main
 
     out = tmp_path / "bench.json"
     assert main(["bench", "--quick", "--only", "deep", "--json", str(out)]) == 0
-    targets = [t["target"] for t in json.loads(out.read_text())["targets"]]
-    assert len(targets) == 4
+    report = json.loads(out.read_text())["targets"]
+    targets = [t["target"] for t in report]
+    assert len(targets) == 5
     assert any("steps/s" in t for t in targets) and any("knownness" in t for t in targets)
+    sb3 = next(t for t in report if "stable-baselines3" in t["target"])
+    assert (sb3["pass"] is None) == (importlib.util.find_spec("stable_baselines3") is None)
 
 
 def test_cvxpy_oracle_at_radius_zero_returns_the_estimate_itself():

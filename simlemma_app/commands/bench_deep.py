@@ -113,7 +113,7 @@ def _loop_speed(rep: Any, quick: bool, k: int) -> None:
 
     from deep.dqn import DQNConfig, train
 
-    steps = 800 if quick else 6_000
+    steps = 400 if quick else 6_000
     base = dict(env="visual-gridworld", steps=steps, learning_starts=BATCH, batch_size=BATCH,
                 hidden=HIDDEN, train_every=EVERY, novelty_every=EVERY, seed=0)  # fmt: skip
     configs = {
