@@ -110,11 +110,14 @@ __all__ = [
     "FORCING",
     "LU_SPEEDUP",
     "PI_EVALUATIONS",
+    "SPAN_FLOOR",
     "solve",
     "macqueen_bounds",
     "macqueen_midpoint",
     "residual_bound",
 ]
+
+_EPS = float(np.finfo(np.float64).eps)
 
 #: Methods :func:`solve` accepts.
 METHODS = ("auto", "vi", "vi-bounds", "mpi", "pi")
@@ -133,6 +136,12 @@ MPI_SWEEPS = 10
 #: and runs 25-40% fewer sweeps than evaluating every policy to the final target; ``1e-4`` saves
 #: one more sweep at S = 1000 but costs an extra backup at S = 100, 300 and 3000.
 FORCING = 1e-5
+
+#: Rounding level of the partial evaluations (``"auto"``): a batch of sweeps of :math:`T_\pi`
+#: whose last span is at most this many units of ``eps * ||T v||_inf`` never hands over to
+#: policy iteration. Measured on dense Dirichlet(1) models at S = 1000, gamma = 0.99: the
+#: spans stop contracting at 4-5 units (about 1e-13 for values of order 100) and wander there.
+SPAN_FLOOR = 64.0
 
 #: Cost model of ``"auto"``: a dense LU runs this many times more multiply-adds per second than
 #: a matrix-vector product, which is bound by memory bandwidth (measured on the two-core
@@ -507,7 +516,12 @@ def _bounded_loop(
             u_prev, u, spans = _policy_sweeps(P2, rows, R2[rows], g, tv, n_sweeps, forced)
             n.sweeps += spans.size
             used_sweeps = True
-            if switch and spans.size == n_sweeps and spans[-1] > forced:
+            # A batch whose spans ended at rounding level (SPAN_FLOOR units of eps ||T v||)
+            # is no reason to switch: below it the spans only wander, and exact evaluation
+            # cannot do better in float64 (at tol = 1e-10 and gamma = 0.99 the certifying
+            # span is below the rounding of the sweeps themselves).
+            floor = SPAN_FLOOR * _EPS * float(np.max(np.abs(tv)))
+            if switch and spans.size == n_sweeps and spans[-1] > max(forced, floor):
                 first = spans[spans.size // 2]
                 steps = spans.size - 1 - spans.size // 2
                 rate = (spans[-1] / first) ** (1.0 / steps) if steps > 0 and first > 0 else 1.0

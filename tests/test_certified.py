@@ -280,6 +280,22 @@ def test_auto_is_mpi_and_does_the_least_work_on_well_mixing_mdps(S, gamma, seed)
     assert work["auto"] == min(work.values())
 
 
+@pytest.mark.parametrize(("S", "gamma", "seed"), [(300, 0.99, 0), (300, 0.95, 1), (120, 0.99, 2)])
+def test_auto_does_not_switch_when_its_sweeps_end_at_rounding_level(S, gamma, seed):
+    """At tol = 1e-10 and gamma = 0.99 the span that certifies the next iterate (about 4e-14)
+    is below the rounding of the sweeps themselves (about 1e-13): their spans plateau, and
+    "auto" used to read the plateau as slow mixing and hand over to policy iteration, which
+    cannot do better in float64 and costs dense LUs. It stays "mpi": the same iterates, bit
+    for bit, as "mpi" itself, and the least work of all methods."""
+    m = _dense(S, 4, gamma, seed)
+    res = {method: solve(m, tol=1e-10, method=method) for method in METHODS}
+    assert res["auto"].method == "mpi" and res["auto"].evaluations == 0
+    np.testing.assert_array_equal(res["auto"].v, res["mpi"].v)
+    assert res["auto"].error_bound <= 1e-10
+    work = {method: _work(r, S, 4) for method, r in res.items()}
+    assert work["auto"] == min(work.values())
+
+
 def test_bounds_cut_the_backups_of_value_iteration_by_orders_of_magnitude():
     m = _dense(120, 4, 0.99, 0)
     vi = solve(m, tol=1e-6, method="vi")

@@ -74,6 +74,13 @@ import numpy as np
 #: Common certified sup-norm error of every timed answer (absolute).
 TOL = 1e-6
 
+#: The tight tolerance of the second pass: what policy iteration's answer (the exact value of
+#: its policy) matches, so that a peer's policy iteration and ours are compared on equal terms.
+TIGHT_TOL = 1e-10
+
+#: Both answers of the tight pass must be this close to the reference ``V*`` (sup norm).
+TIGHT_ERROR = 1e-9
+
 #: Methods of :func:`tabular.solve` that are timed ("vi" only up to :data:`VI_MAX_STATES`).
 OURS = ("auto", "mpi", "vi-bounds", "pi", "vi")
 
@@ -85,7 +92,7 @@ VI_MAX_STATES = 1000
 LONG = 2.0
 
 #: Speed-up targets.
-TARGETS = {"speedup": 10.0, "target_S": 1000, "target_gamma": 0.99}
+TARGETS = {"speedup": 10.0, "target_S": 1000, "target_gamma": 0.99, "tight_speedup": 3.0}
 
 _A = 4
 _SEED = 0
@@ -341,7 +348,7 @@ def _warm_up() -> None:
 
 
 def _row(
-    S, gamma, method, times, iterations, error, certificate, note="", threads="-"
+    S, gamma, method, times, iterations, error, certificate, note="", threads="-", tol=TOL
 ) -> dict[str, Any]:
     rows = S * _A
     sec = min(times) if times else float("nan")
@@ -359,7 +366,8 @@ def _row(
         "iterations": iterations,
         "error": error,
         "certificate": certificate,
-        "certified": bool(certificate is not None and certificate <= TOL),
+        "certified": bool(certificate is not None and certificate <= tol),
+        "tol": tol,
         "blas_threads": threads,
         "note": note,
     }
@@ -555,6 +563,42 @@ def _bench_case(mm: Any, mdp, Pt, R, v_star, repeat) -> tuple[list[dict[str, Any
     return timed + rows, findings
 
 
+def _tight_case(mm: Any, mdp, Pt, v_star, repeat) -> list[dict[str, Any]]:
+    """The tight pass of one model: ``tabular.solve`` (auto) at :data:`TIGHT_TOL` against
+    pymdptoolbox's policy iteration (its best method there: the exact value of its last
+    policy), timed interleaved; empty without pymdptoolbox."""
+    import tabular
+
+    if mm is None:
+        return []
+    S, g = mdp.n_states, mdp.gamma
+
+    def report_ours(res):
+        work = f"{res.backups} backups, {res.sweeps} sweeps, {res.evaluations} LU"
+        return res.iterations, res.v, res.error_bound, f"route {res.method}: {work}"
+
+    def report_pi(o):
+        v = np.array(o.V)
+        return o.iter, v, _certificate(mdp, v), "exact value of its last policy"
+
+    ours = _Contestant(f"tabular.solve auto (tol={TIGHT_TOL:g})", lambda: mdp,
+                       lambda m: tabular.solve(m, tol=TIGHT_TOL), report_ours)  # fmt: skip
+    def make_pi():
+        return mm.PolicyIteration(Pt, mdp.R, g)
+
+    threads = _faster_threads(lambda: make_pi().run())[0]
+    peer = _Contestant(f"pymdptoolbox PolicyIteration (tol={TIGHT_TOL:g})", make_pi,
+                       lambda o: o.run() or o, report_pi, threads)  # fmt: skip
+    _time_interleaved([ours, peer], repeat)
+    rows = []
+    for c in (ours, peer):
+        iterations, v, cert, note = c.report(c.out)
+        err = _sup_error(v, v_star)
+        rows.append(_row(S, g, c.name, c.times, iterations, err, cert, note, c.label,
+                         tol=TIGHT_TOL))  # fmt: skip
+    return rows
+
+
 #: Which timed rows the targets compare.
 _KEYS = {
     "tabular.solve auto": "ours auto",
@@ -599,7 +643,7 @@ def run(quick: bool = False, repeat: int = 3) -> dict[str, Any]:
                 f"{ref.error_bound:.2g}"
             )
             rows, found = _bench_case(mm, mdp, Pt, R, ref.v, repeat)
-            cases += rows
+            cases += rows + _tight_case(mm, mdp, Pt, ref.v, repeat)
             findings += found
     best = {
         (_KEYS[c["method"]], c["S"], c["gamma"]): c["seconds"]
@@ -607,12 +651,14 @@ def run(quick: bool = False, repeat: int = 3) -> dict[str, Any]:
         if c["method"] in _KEYS and c["certified"] and c["runs"] > 0
     }
     targets = _targets(best, sizes, gammas, quick, mm is not None)
+    targets += _tight_targets(cases, sizes, gammas, quick, mm is not None)
     return {
         "machine": machine(),
         "settings": {
             "quick": quick,
             "repeat": repeat,
             "tol": TOL,
+            "tight_tol": TIGHT_TOL,
             "tol_kind": "absolute sup-norm error (rewards in [0, 1])",
             "sizes": list(sizes),
             "gammas": list(gammas),
@@ -701,6 +747,41 @@ def _targets(best, sizes, gammas, quick: bool, have_peer: bool) -> list[dict[str
             "pass": bool(worst[0] >= 1.0),
         }
     )
+    return out
+
+
+def _tight_targets(cases, sizes, gammas, quick: bool, have_peer: bool) -> list[dict[str, Any]]:
+    """At :data:`TIGHT_TOL`: ``tabular.solve`` (auto) at least ``tight_speedup`` times faster
+    than pymdptoolbox's policy iteration at every size and discount, both answers within
+    :data:`TIGHT_ERROR` of ``V*``; one target per (S, gamma)."""
+    from .._format import seconds
+
+    k = TARGETS["tight_speedup"]
+    out = []
+    rows = {(c["method"].split(" (tol=")[0], c["S"], c["gamma"]): c for c in cases
+            if c.get("tol") == TIGHT_TOL}  # fmt: skip
+    for S in sizes:
+        for gamma in gammas:
+            text = (f">= {k:g}x faster than pymdptoolbox's policy iteration at tol = "
+                    f"{TIGHT_TOL:g}, both within {TIGHT_ERROR:g} of V*, tabular.solve auto, "
+                    f"S={S}, gamma={gamma:g}")  # fmt: skip
+            if quick:
+                text += " (quick)"
+            if not have_peer:
+                out.append({"target": text, "measured": "skipped (pymdptoolbox not "
+                            "importable)", "pass": None})  # fmt: skip
+                continue
+            ours = rows[("tabular.solve auto", S, gamma)]
+            peer = rows[("pymdptoolbox PolicyIteration", S, gamma)]
+            ratio = peer["seconds"] / ours["seconds"]
+            close = max(ours["error"], peer["error"]) <= TIGHT_ERROR
+            out.append({
+                "target": text,
+                "measured": f"{ratio:.1f}x ({seconds(peer['seconds'])} vs "
+                            f"{seconds(ours['seconds'])}; errors {ours['error']:.1e}, "
+                            f"{peer['error']:.1e})",
+                "pass": bool(ratio >= k and close and ours["certified"]),
+            })  # fmt: skip
     return out
 
 
