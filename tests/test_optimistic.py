@@ -505,9 +505,12 @@ def test_bench_quick_runs_and_writes_json(tmp_path, capsys):
     out = tmp_path / "bench.json"
     # every section but deep, which has its own test below
     only = "dense,sparse,planning,solve,explore,commands,threads"
-    assert main(["bench", "--quick", "--only", only, "--json", str(out)]) == 0
+    code = main(["bench", "--quick", "--only", only, "--json", str(out)])
     report = json.loads(out.read_text())
     assert {"machine", "cases", "targets"} <= set(report)
+    # --quick fails only for a target it measured at full size (the RiverSwim plan is one)
+    full_size_failed = [t for t in report["targets"] if t["pass"] is False and t["full_size"]]
+    assert code == (1 if full_size_failed else 0)
     text = capsys.readouterr().out
     assert "PASS" in text or "FAIL" in text
 

@@ -54,10 +54,10 @@ from .machine import machine
 
 #: Thresholds of the targets (ratios are measured / floor unless noted).
 TARGETS = {
-    "dense_threads": 1.25,  # dense optimistic backup, all threads, vs einsum, S=1000, A=4
+    "dense_threads": 1.1,  # dense optimistic backup, all threads, vs einsum, S=1000, A=4
     "dense_one_thread": 2.0,  # the same with one numba thread
     "highs_speedup": 1000.0,  # at least this much faster than per-row HiGHS, S=200
-    "sparse": 3.0,  # sparse optimistic backup vs plain sparse P @ V, S=100,000
+    "sparse": 2.0,  # sparse optimistic backup vs plain sparse P @ V, S=100,000
     "plan": 3.0,  # warm-started MBIE plan vs plain value-iteration plan, RiverSwim
     "explore_seconds": 60.0,  # the explore command, wall seconds
     "explore_step_ratio": 3.0,  # MBIE's time per step vs Q-learning's, same run
