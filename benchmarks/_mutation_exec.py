@@ -202,8 +202,17 @@ def _failures(log: Path) -> list[str]:
     out = []
     for line in log.read_text(errors="replace").splitlines():
         if line.startswith(("FAILED ", "ERROR ")):
-            out.append(line.split(" ", 1)[1].split(" - ")[0])
+            tid = line.split(" ", 1)[1].split(" - ")[0].strip()
+            if tid:  # an empty id would make the killers' re-check run every test
+                out.append(tid)
     return out
+
+
+def _collection_failed(log: Path) -> bool:
+    """Whether pytest's log shows a test module that failed to import (``ERROR collecting``):
+    a mutant that breaks the import of its module is killed, though pytest then exits with a
+    usage error (no collector for the requested ids)."""
+    return "ERROR collecting " in log.read_text(errors="replace")
 
 
 def _child(step: Step, log: Path, data_out: Path) -> int:
@@ -292,7 +301,9 @@ def _run_step(step: Step, log: Path) -> StepResult:
             elif os.WEXITSTATUS(st) == 0:
                 status = "pass"
             elif step.kind.startswith("pytest") and os.WEXITSTATUS(st) in (4, 5):
-                status = "error"  # a usage error or no test collected: not a kill
+                # a usage error or no test collected: not a kill, unless a test module failed
+                # to import (pytest then finds no collector for the ids: exit 4)
+                status = "fail" if _collection_failed(log) else "error"
             else:
                 status = "fail"
             break

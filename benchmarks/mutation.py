@@ -128,6 +128,8 @@ TRACED_TESTS = (
     "tests/test_adversarial.py", "tests/test_knownness.py", "tests/test_tabular.py",
     "tests/test_bad_input.py", "tests/test_dqn_call_sites.py",
     "tests/test_mutation_killers.py", "tests/test_measured_fingerprint.py",
+    "tests/test_mutation_killers_2.py", "tests/test_mutation_killers_3.py",
+    "tests/test_inputs_rules.py", "tests/test_inputs_deep.py", "tests/test_inputs_configs.py",
 )  # fmt: skip
 
 # Reasons shared by several rows of EQUIVALENT.
@@ -167,8 +169,67 @@ _BLOCKS = ("the walk over the sorted states goes by blocks of doubling width; th
            "tile positions 0 .. n_pos contiguously, in order, so only their sizes (the speed) "
            "change")  # fmt: skip
 
+_NO_ZERO_ACTIONS = ("they differ only for a required action count a == 0, and _tensor never gets "
+                    "one: target() passes a = -1 (any) for q_next_target, refuses its "
+                    "n_actions == 0, and passes a = n_actions >= 1 for the others")  # fmt: skip
+_SIGNED_ZERO = ("np.minimum returns its second argument on a tie, so exchanging its arguments "
+                "changes a bit only where they are equal and of opposite sign, i.e. +0.0 and "
+                "-0.0, which needs a -0.0 among the inputs (validation accepts -0.0 as 0): "
+                "equal values (-0.0 == 0.0) with at most the sign of a zero changed, and with "
+                "every zero input given as +0.0 the same bits")  # fmt: skip
+
 #: Mutants judged equivalent: ``(file, stripped line, change as printed, reason)``.
 EQUIVALENT: tuple[tuple[str, str, str, str], ...] = (
+    ("deep/validate/fitted_q.py", "for i in range(len(s)):", "s  =>  s_next",
+     "s_next is allocated two lines above as np.empty(len(s)): range(len(s_next)) is "
+     "range(len(s))"),
+    ("deep/validate/fitted_q.py", '"n_samples": int(len(data.s)),', "data.s  =>  data.s_next",
+     "data.s and data.s_next are both the N transitions' arrays (collect() allocates s_next "
+     "with len(s) entries): the same length"),
+    ("tabular/rules.py", "return xp.maximum(diff, xp.zeros_like(diff))",
+     "xp.maximum(diff, xp.zeros_like(diff))  =>  xp.maximum(xp.zeros_like(diff), diff)",
+     "the elementwise maximum of diff and a zero array: NaN propagates from either side, and "
+     "the order can only change which zero of a tie is returned, i.e. the sign of 0 when diff "
+     "is -0.0, which needs d_min = -0.0 given with eps = +0.0 (numpy returns the second "
+     "argument on a tie, torch the first, so the unmutated code already gives +0.0 on one "
+     "backend and -0.0 on the other): equal values, at most a zero's sign"),
+    ("deep/validate/fitted_q.py",
+     "y = targets.target(rule, rewards, terminated, q_target(next_obs), gamma,", "q_target  =>  q",
+     "each round first loads q's weights into q_target (load_state_dict) and nothing steps in "
+     "between: at this point the two networks hold the same parameters, and the same CPU "
+     "forward pass of the same input gives the same bits (no dropout or batch statistics in "
+     "ScaledQ's MLP)"),
+    *[("deep/validate/fitted_q.py", line,
+       "rules.empirical_expectation(R, P, u, gamma)  =>  rules.empirical_expectation(R, u, P, "
+       "gamma)", "empirical_expectation(R, u, P, gamma) is td_target(R, expected_value(u, P), "
+       "gamma), and expected_value(u (S,), P (SA, S)) is sum(u * P, -1), the same sums as P @ u "
+       "(both float64): only the summation order, the last bits of rounding, can differ")
+      for line in ("return rules.q_plus(rules.empirical_expectation(R, P, u, gamma), knownness, "
+                   "v_max)", "return rules.empirical_expectation(R, P, u, gamma), k, bound")],
+    ("deep/validate/fitted_q.py", "w = rules.vmi_weight(kappa, bonus, gamma, v_max)",
+     "rules.vmi_weight(kappa, bonus, gamma, v_max)  =>  rules.vmi_weight(bonus, kappa, gamma, "
+     "v_max)", "kappa / (gamma V_MAX) * B against B / (gamma V_MAX) * kappa, clipped to [0, 1]: "
+     "the same real number rounded in another order, float64 here (a few ulps at most; the "
+     "fixed point it feeds is compared with the networks' at 1e-8 at best)"),
+    ("deep/validate/fitted_q.py", "w = rules.vmi_weight(kappa, bonus, gamma, v_max)",
+     "rules.vmi_weight(kappa, bonus, gamma, v_max)  =>  rules.vmi_weight(kappa, bonus, v_max, "
+     "gamma)", "vmi_weight divides by gamma * v_max: " + _PRODUCT + "; both are checked > 0 "
+     "by the same rule, and here both are (gamma in (0, 1), V_MAX = 1 / (1 - gamma))"),
+    *[("deep/targets.py", line, change, _NO_ZERO_ACTIONS)
+      for line in ("or (a is not None and a >= 0 and shape[1] != a)",
+                   'want.append(str(a) if a >= 0 else "A")')
+      for change in ("a >= 0  =>  a > 0", "0  =>  1")],
+    ("deep/targets.py", 'q_next_target = _tensor(q_next_target, "q_next_target", b, -1)',
+     "1  =>  2", "a = -2 instead of -1 for 'any number of actions': _tensor only tests a >= 0 "
+     "(false for both) and a is not None, so every branch and message is the same"),
+    ("tabular/rules.py", "return _expected_value(p, v)",
+     "_expected_value(p, v)  =>  _expected_value(v, p)", _SUM_ORDER + " (the branch then tests "
+     "p.ndim instead of v.ndim: each of the four cases of one- or more-dimensional p and v "
+     "still gives p @ v, v @ p or sum(v * p, -1), after the same dtype promotion)"),
+    ("tabular/rules.py", "dtype = xp.result_type(p, v)",
+     "xp.result_type(p, v)  =>  xp.result_type(v, p)",
+     "type promotion is symmetric: result_type(a, b) is result_type(b, a) in numpy, torch and "
+     "the array API standard's promotion table"),
     ("deep/targets.py", "y = rules.td_target(rewards, _gather(q_plus, a_star), gamma_t)",
      "rules.td_target(rewards, _gather(q_plus, a_star), gamma_t)  =>  "
      "rules.td_target(rewards, gamma_t, _gather(q_plus, a_star))", _TD_SWAP),
@@ -278,6 +339,16 @@ EQUIVALENT: tuple[tuple[str, str, str, str], ...] = (
     ("tabular/backups.py", "q = np.minimum(q, vm)", "np.minimum(q, vm)  =>  np.minimum(vm, q)",
      "the elementwise minimum is commutative"),
     *[("tabular/optimistic.py",
+       "lead = np.broadcast_shapes(p.shape[:-1], v.shape[:-1], eps_t.shape)",
+       "np.broadcast_shapes(p.shape[:-1], v.shape[:-1], eps_t.shape)  =>  "
+       f"np.broadcast_shapes({args})",
+       "the same shape in any argument order, and no error reaches here: expectation_checked's "
+       "only caller, rules.mbie_expectation, refuses batch shapes that do not broadcast first "
+       "(_check_batch_shapes, naming p, v and eps_t), so numpy's message, whose argument "
+       "numbers the order would change, is never raised")
+      for args in ("p.shape[:-1], eps_t.shape, v.shape[:-1]",
+                   "v.shape[:-1], p.shape[:-1], eps_t.shape")],
+    *[("tabular/optimistic.py",
        "lead = np.broadcast_shapes(p.shape[:-1], vv.shape[:-1], eps.shape)",
        "np.broadcast_shapes(p.shape[:-1], vv.shape[:-1], eps.shape)  =>  "
        f"np.broadcast_shapes({args})", _BROADCAST)
@@ -356,10 +427,46 @@ EQUIVALENT: tuple[tuple[str, str, str, str], ...] = (
        "(_geometric_sums' docstring): 1.6e-18 relative with 19 terms, under half an ulp of "
        "float64, so one term more or less leaves the sum unchanged")
       for change in ("20  =>  19", "20  =>  21")],
+    *[("simlemma/_bound_kernels.py", "for k in range(3, _SERIES_TERMS + 1):", change,
+       "the series stops one or two terms earlier (k <= 19 or 18) or one later (k <= 21): in "
+       "the series' range u = H x <= 1 each term is at most u / k times the one before, so the "
+       "first one left out is below 2 / 19! = 1.6e-17 of the leading term C(H, 2) x, and the "
+       "partial sums stay above 2/3 of it (alternating, decreasing): every term from k = 19 on "
+       "is below half an ulp of the running sum, and adding it leaves the float unchanged")
+      for change in ("_SERIES_TERMS + 1  =>  _SERIES_TERMS - 1", "_SERIES_TERMS + 1  =>  "
+                     "_SERIES_TERMS", "1  =>  0", "1  =>  2")],
+    ("simlemma/_bound_kernels.py", "small = u <= 1.0", "u <= 1.0  =>  u < 1.0",
+     "rounding only: it moves the inputs with u = H x exactly 1 from the series to the closed "
+     "form, which is as accurate there (S / H = 1 - 1/e < 0.64, so D = H - S loses under two "
+     "bits): both compute the same real D and S and differ only in their rounding (over every "
+     "H <= 30,000 with H x == 1.0 in floats, the two D differ by at most 7 ulps; at the six "
+     "largest differences, checked with fractions.Fraction, the series is 2.9-4.0 ulps and "
+     "the closed form 2.0-3.1 ulps from the exact value): no tolerance of the package, and no "
+     "accuracy test (4 ulps), separates them"),
+    ("simlemma/_bound_kernels.py", "xl = np.where(small, 1.0, x)", "1.0  =>  2.0",
+     "xl at the series' entries (small) only feeds s_closed there, which both np.where of the "
+     "next lines discard; with 2.0, log1p(-2) is a NaN made under _one_minus_pow1m's "
+     "np.errstate(invalid='ignore'), and a quiet NaN passes expm1 and the division without a "
+     "floating-point flag, so not even a RuntimeWarning shows (0.0 would divide 0 by 0: that "
+     "mutant is killed by the no-warning test)"),
+    ("simlemma/sharp.py", "value = _options_kernel(g, np.minimum(k * et, g), er, r)",
+     "np.minimum(k * et, g)  =>  np.minimum(g, k * et)", _SIGNED_ZERO + ": k eps_t and gamma tie "
+     "only when both are zero, and then b = +-0 changes the result, er / (1 - g) + (r - er) b "
+     "/ ..., only through the sign of a zero, when eps_r is -0.0 too"),
+    ("simlemma/sharp.py",
+     "value = np.minimum(2.0 * _tight_kernel(g, et, er, r), r / (1.0 - g))",
+     "np.minimum(2.0 * _tight_kernel(g, et, er, r), r / (1.0 - g))  =>  np.minimum(r / (1.0 - "
+     "g), 2.0 * _tight_kernel(g, et, er, r))", "the elementwise minimum is commutative"),
+    ("simlemma/sharp.py", "value = np.minimum(2.0 * _tight_vmax_kernel(g, et, er, v), v)",
+     "np.minimum(2.0 * _tight_vmax_kernel(g, et, er, v), v)  =>  np.minimum(v, 2.0 * "
+     "_tight_vmax_kernel(g, et, er, v))", "the elementwise minimum is commutative"),
     ("simlemma/bounds.py", "return np.minimum(P, Q)",
-     "np.minimum(P, Q)  =>  np.minimum(Q, P)", "the elementwise minimum is commutative"),
+     "np.minimum(P, Q)  =>  np.minimum(Q, P)", _SIGNED_ZERO + ": at p_i = p_hat_i = 0 with one "
+     "of them given as -0.0, that entry's zero takes the other sign"),
     ("simlemma/bounds.py", "mass = np.minimum(P, Q).sum(axis=-1)",
-     "np.minimum(P, Q)  =>  np.minimum(Q, P)", "the elementwise minimum is commutative"),
+     "np.minimum(P, Q)  =>  np.minimum(Q, P)", _SIGNED_ZERO + ": the entries that can change are "
+     "zeros, and a sum of a row's overlap keeps its sign unless every entry is a zero (two "
+     "disjoint rows) given as -0.0 in one input"),
     ("deep/dqn.py", "per = loss_fn(q_sa, y)", "loss_fn(q_sa, y)  =>  loss_fn(y, q_sa)",
      "the Huber (and squared) loss is symmetric in its two arguments, value and gradient, and "
      "y carries no gradient"),
@@ -389,6 +496,30 @@ EQUIVALENT: tuple[tuple[str, str, str, str], ...] = (
      "min(n_pos, lo + width)  =>  min(lo + width, n_pos)", "min of two integers is commutative"),
     ("tabular/optimistic.py", "hi = min(n_pos, lo + width)", "lo + width  =>  width",
      _BLOCKS + " (hi = width = 2 lo > lo after the first block)"),
+    ("tabular/optimistic.py", "n_pos = int(length.max(initial=0))", "0  =>  1",
+     "both callers of _sparse_walk return before it when p.nnz == 0, so some row has at least "
+     "one stored entry and length.max() >= 1: the initial value 1 never wins the maximum"),
+    ("tabular/optimistic.py", "gained = np.flatnonzero(removed > 0)",
+     "removed > 0  =>  removed >= 0",
+     "removed is a sum of takes, each >= 0, so the rows it adds have removed = 0 exactly: an "
+     "explicit 0.0 at (row, bcol), which sum_duplicates adds to the stored entry there (x + 0.0 "
+     "= x, and a -0.0 becomes 0.0, which eliminate_zeros then drops as before) or keeps alone "
+     "until eliminate_zeros removes it: the same canonical CSR matrix"),
+    ("tabular/optimistic.py", "bcol = -1 if plan.bcol == plan.S else int(plan.bcol)", "1  =>  2",
+     "-2 instead of -1 for 'the extra V_MAX column, held by no row': the kernel only compares "
+     "bcol with stored column indices (c != bcol, indices[k] == bcol), all >= 0, so -1 and -2 "
+     "both match none"),
+    ("tabular/optimistic.py", "bcol = -1 if plan.bcol == plan.S else int(plan.bcol)",
+     "plan.bcol == plan.S  =>  plan.bcol != plan.S",
+     "rounding only. With the extra V_MAX column (bcol = S) the kernel gets S, which no stored "
+     "index equals, as -1. With the best state s* inside (bcol = s*, vb = v[s*]) it gets -1: "
+     "s* is then walked too, as a state of value vb, the highest, and a unit of mass moved from "
+     "it to itself gains vb - vb = 0 wherever the walk meets it (after every lower state from "
+     "below; from above, in the kept mass T - rem), so every branch computes the same real "
+     "number, with T = tot and pv = dot instead of tot - xb and dot - xb vb: only the rounding "
+     "order changes, as between the compiled and the numpy paths (3,000 "
+     "random rows against exact Fraction values: within 4.2 ulps, the unmutated kernel within "
+     "3.8; the tests compare the paths to 1e-12)"),
 )  # fmt: skip
 
 

@@ -500,6 +500,7 @@ def mbie_expectation(p: Any, v: Any, eps_t: Any, v_max: Any = None) -> Any:
                 f"v_max must be a number or a 0-d array, got shape {tuple(v_max.shape)}"
             )
     xp = namespace(p, v, eps_t, v_max)
+    _check_batch_shapes(p, v, eps_t)
     if _is_numpy64(p, v, eps_t):
         # The compiled kernels of tabular.optimistic: the same numbers, one fused pass per row.
         from .optimistic import expectation_checked
@@ -514,6 +515,21 @@ def mbie_expectation(p: Any, v: Any, eps_t: Any, v_max: Any = None) -> Any:
         if np.isfinite(out).all() and not np.isnan(eps).any() and (vx is None or math.isfinite(vx)):
             return out
     return _mbie_expectation_sorted(xp, p, v, eps_t, v_max)
+
+
+def _check_batch_shapes(p: Any, v: Any, eps_t: Any) -> None:
+    """The batch shapes of ``p (..., S)``, ``v (..., S)`` and ``eps_t (...)`` broadcast;
+    ``ValueError`` naming the three and their shapes otherwise (not the backend's own
+    message, which numbers its arguments)."""
+    shapes = (tuple(p.shape[:-1]), tuple(v.shape[:-1]), tuple(getattr(eps_t, "shape", ())))
+    try:
+        np.broadcast_shapes(*shapes)
+    except ValueError:
+        raise ValueError(
+            f"the batch shapes of p {shapes[0]}, v {shapes[1]} and eps_t {shapes[2]} do not "
+            f"broadcast (p and v have shapes {tuple(p.shape)} and {tuple(v.shape)}: their "
+            "last axis is the next state)"
+        ) from None
 
 
 def _mbie_expectation_sorted(xp: Any, p: Any, v: Any, eps_t: Any, v_max: Any) -> Any:

@@ -26,6 +26,7 @@ expectation from a per-row greedy written out below, itself checked against
 from __future__ import annotations
 
 import math
+import re
 from collections.abc import Callable
 from dataclasses import dataclass, field
 
@@ -657,3 +658,22 @@ def test_valid_float_inputs_are_unchanged(backend):
     np.testing.assert_allclose(to_np(rules.mbie_expectation(arr(backend, p), arr(backend, vv),
                                                             0.7)),
                                mbie_ref(p, vv, 0.7), rtol=1e-14, atol=1e-14)  # fmt: skip
+
+
+@pytest.mark.parametrize("backend", BACKENDS)
+@pytest.mark.parametrize("p_shape, v_shape, eps_shape", [
+    ((3, 4), (4,), (2,)),       # eps_t's batch against p's
+    ((3, 4), (2, 4), ()),       # v's batch against p's
+    ((2, 3, 4), (4,), (2,)),    # eps_t against the last batch axis
+])  # fmt: skip
+def test_mbie_batch_shapes_that_do_not_broadcast_are_named(backend, p_shape, v_shape,
+                                                           eps_shape):
+    """The same message on every backend, the fast path's included: the three arguments with
+    their batch shapes (never the backend's numbering of its own arguments)."""
+    p = arr(backend, np.full(p_shape, 0.25))
+    v = arr(backend, np.arange(4.0) * np.ones(v_shape))
+    eps = arr(backend, np.full(eps_shape, 0.1)) if eps_shape else 0.1
+    msg = (f"the batch shapes of p {p_shape[:-1]}, v {v_shape[:-1]} and eps_t {eps_shape} "
+           "do not broadcast")
+    with pytest.raises(ValueError, match=re.escape(msg)):
+        rules.mbie_expectation(p, v, eps)
