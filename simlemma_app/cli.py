@@ -825,6 +825,19 @@ def _interrupted(args: argparse.Namespace | None) -> int:
     return INTERRUPTED
 
 
+#: loky's resource tracker (a process of its own, started with this process's environment)
+#: warns at its exit of the semaphores of workers that a Ctrl-C stopped, and then unlinks them:
+#: cleanup it does all the same, printed after the command's one line.
+_TRACKER_QUIET = "ignore::UserWarning:joblib.externals.loky.backend.resource_tracker"
+
+
+def _quiet_resource_tracker() -> None:
+    """Pass :data:`_TRACKER_QUIET` to the resource tracker through ``PYTHONWARNINGS``."""
+    current = os.environ.get("PYTHONWARNINGS", "")
+    if _TRACKER_QUIET not in current.split(","):
+        os.environ["PYTHONWARNINGS"] = ",".join(x for x in (current, _TRACKER_QUIET) if x)
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     """Entry point of the ``simlemma`` console script; returns the exit status."""
     try:
@@ -838,6 +851,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     warnings.filterwarnings(
         "ignore", message="A worker stopped while some jobs were given", category=UserWarning
     )
+    _quiet_resource_tracker()
     try:
         return int(args.func(args))
     except KeyboardInterrupt:

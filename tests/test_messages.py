@@ -85,3 +85,22 @@ def test_an_unreachable_scheduler_is_named_and_leaves_nothing(tmp_path):
     assert r.returncode == 2 and len(lines) == 1, r.stderr
     assert "scheduler = 'tcp://127.0.0.1:9': cannot connect" in lines[0]
     assert not (tmp_path / "new").exists()
+
+
+def test_the_resource_trackers_cleanup_warnings_are_silenced_for_child_processes(monkeypatch):
+    """After a Ctrl-C, loky's resource tracker (its own process) warns of the stopped
+    workers' semaphores as it unlinks them; the command passes it a warnings filter through
+    PYTHONWARNINGS, keeping whatever the user set."""
+    from simlemma_app import cli
+
+    monkeypatch.setenv("PYTHONWARNINGS", "default::DeprecationWarning")
+    assert main(["bounds", "--gamma", "0.9", "--eps-t", "0.1", "--eps-r", "0.01"]) == 0
+    filters = os.environ["PYTHONWARNINGS"].split(",")
+    assert filters == ["default::DeprecationWarning", cli._TRACKER_QUIET]
+    main(["bounds", "--gamma", "0.9", "--eps-t", "0.1", "--eps-r", "0.01"])  # not twice
+    assert os.environ["PYTHONWARNINGS"].split(",") == filters
+    out = subprocess.run(
+        [sys.executable, "-c", "import warnings; warnings.warn_explicit('x', UserWarning, 'f', "
+         "1, module='joblib.externals.loky.backend.resource_tracker')"],
+        capture_output=True, text=True, check=True)  # fmt: skip
+    assert out.stderr == ""
