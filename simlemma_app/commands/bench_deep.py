@@ -24,6 +24,7 @@
 from __future__ import annotations
 
 import copy
+import importlib.util
 import os
 import subprocess
 import sys
@@ -133,7 +134,7 @@ def _loop_speed(rep: Any, quick: bool, k: int) -> None:
             bare()
         for c in configs.values():
             train(DQNConfig(**{**c.to_dict(), "steps": 300}))
-        have_sb3 = _sb3_dqn(configs["plain, not double"]) is not None
+        have_sb3 = importlib.util.find_spec("stable_baselines3") is not None  # builds nothing
         for _ in range(k):
             for name, c in configs.items():
                 timings: dict[str, float] = {}
