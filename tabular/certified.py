@@ -239,6 +239,30 @@ def _offsets(
     return lo, hi
 
 
+def _np_min(a: float, b: float) -> float:
+    """``np.minimum`` of two floats, bit for bit (NaN propagates; of two equal zeros, ``b``)."""
+    return a if (a < b or a != a) else b
+
+
+def _np_max(a: float, b: float) -> float:
+    """``np.maximum`` of two floats, bit for bit (NaN propagates; of two equal zeros, ``b``)."""
+    return a if (a > b or a != a) else b
+
+
+def _offsets_of(d_min: float, d_max: float, gamma: float) -> tuple[float, float]:
+    """:func:`_offsets` of two floats for the model's row-sum tolerance, in Python floats:
+    the same numbers without numpy's per-call cost (the solver loop calls it per step)."""
+    c_lo = _sum_factor(gamma, 1.0 - PROB_ATOL)
+    c_hi = _sum_factor(gamma, 1.0 + PROB_ATOL)
+
+    def times(d: float, c: float) -> float:
+        return 0.0 if (d == 0.0 and math.isinf(c)) else d * c
+
+    lo = _np_min(times(d_min, c_lo), times(d_min, c_hi))
+    hi = _np_max(times(d_max, c_lo), times(d_max, c_hi))
+    return lo, hi
+
+
 def macqueen_bounds(
     tv: np.ndarray, v: np.ndarray, gamma: float, row_sum_atol: float = PROB_ATOL
 ) -> tuple[np.ndarray, np.ndarray]:
@@ -490,10 +514,16 @@ def _bounded_loop(
     used_sweeps = False
     watch = ResolutionWatch(tol, g * (1.0 + PROB_ATOL), S, f"solve(method={requested!r})",
                             "backups")  # fmt: skip
+    modulus = g * (1.0 + PROB_ATOL)
     for k in range(max_iter + 1):
         tv = q.max(axis=-1)
-        residual = float(np.max(np.abs(tv - v)))
-        bound = min(half_prev, float(residual_bound(tv, v, g)))
+        # d = T v - v once per step: its extremes give the residual, the residual certificate
+        # (residual_bound), MacQueen's bracket (macqueen_midpoint) and the forcing span, the
+        # same numbers as those functions compute from tv and v
+        d = tv - v
+        d_min, d_max = float(d.min()), float(d.max())
+        residual = _np_max(abs(d_max), abs(d_min))  # max |d|, +0.0 for d = 0
+        bound = min(half_prev, residual / (1.0 - modulus) if modulus < 1.0 else math.inf)
         if not math.isfinite(residual):
             raise FloatingPointError(
                 f"solve(method={requested!r}): the iterates became non-finite after {k} "
@@ -505,14 +535,14 @@ def _bounded_loop(
         watch.see(k, v, residual, bound)
         if k == max_iter:
             break
-        v_mid, half = macqueen_midpoint(tv, v, g)
-        half = float(half)
+        lo, hi = _offsets_of(d_min, d_max, g)
+        half = 0.5 * (hi - lo)
         if half <= tol or n_sweeps == 0:
-            v, half_prev = v_mid, half
+            v, half_prev = tv + 0.5 * (lo + hi), half  # the centre of the bracket
         else:
             pi = _greedy(q)
             rows = np.arange(S) * A + pi
-            forced = max(target, FORCING * float(np.max(tv - v) - np.min(tv - v)))
+            forced = max(target, FORCING * (d_max - d_min))
             u_prev, u, spans = _policy_sweeps(P2, rows, R2[rows], g, tv, n_sweeps, forced)
             n.sweeps += spans.size
             used_sweeps = True
@@ -532,7 +562,9 @@ def _bounded_loop(
                 sweep_cost = more * (S * S + S * S * A / n_sweeps)
                 if sweep_cost > pi_cost:
                     return _solve_pi(mdp, tol, max_iter - k, pi, requested, n)
-            v, _ = macqueen_midpoint(u, u_prev, g)
+            e = u - u_prev
+            lo, hi = _offsets_of(float(e.min()), float(e.max()), g)
+            v = u + 0.5 * (lo + hi)  # the centre of T_pi's bracket (macqueen_midpoint)
             half_prev = math.inf
         q = _lookahead(P, R, g, v)
         n.backups += 1

@@ -348,13 +348,19 @@ def test_bad_actions_are_refused_by_name(name, actions, error, message):
         m.observe(_obs(name), actions)
 
 
+@pytest.mark.parametrize("dtype", [torch.float16, torch.bfloat16])
 @pytest.mark.parametrize("name", MODULES)
-def test_half_precision_observations_give_half_precision_answers(name):
+def test_half_precision_observations_give_half_precision_answers(name, dtype):
+    # bfloat16, which numpy lacks, once made the metric modules fail inside torch's .numpy()
     m = _seen(name)
-    obs, acts = _obs(name), torch.tensor([1, 0, 1])
-    half = m.bonus(obs.half(), acts)
-    assert half.dtype == torch.float16
-    torch.testing.assert_close(half, m.bonus(obs, acts).half())
+    obs, acts = _obs(name), torch.tensor([1, 0, 1])  # exact in both half precisions
+    half = m.bonus(obs.to(dtype), acts)
+    assert half.dtype == dtype
+    torch.testing.assert_close(half, m.bonus(obs, acts).to(dtype))
+    if m.has_knownness:
+        k = m.knownness(obs.to(dtype), acts)
+        assert k.dtype == dtype
+        torch.testing.assert_close(k, m.knownness(obs, acts).to(dtype))
 
 
 @pytest.mark.parametrize("name", ["knownness", "counts"])
@@ -462,3 +468,28 @@ def test_uniform_replay_ignores_priorities():
     r = _replay(prioritized=False)
     r.update_priorities([5.5], [math.nan])  # documented no-op: no tree
     assert len(r.sample(4).indices) == 4
+
+
+@pytest.mark.parametrize("dtype", [torch.int8, torch.int16, torch.int32, torch.int64, torch.uint8])
+@pytest.mark.parametrize("name", ACTION_MODULES)
+def test_actions_of_every_integer_width_are_range_checked(name, dtype):
+    # the range check views signed actions as unsigned (one reduction): a negative entry
+    # must still be refused, and an in-range one accepted, at every width
+    m = _module(name)
+    m.observe(_obs(name), torch.tensor([0, 1, 0], dtype=dtype))
+    with pytest.raises(ValueError, match=rf"^actions\[2\] = {A} is outside \[0, {A}\)"):
+        m.observe(_obs(name), torch.tensor([0, 1, A], dtype=dtype))
+    if dtype != torch.uint8:
+        with pytest.raises(ValueError, match=r"^actions\[1\] = -1 is outside"):
+            m.observe(_obs(name), torch.tensor([0, -1, 0], dtype=dtype))
+
+
+def test_large_finite_half_precision_observations_are_accepted():
+    # their sum overflows float16 (the finiteness test sums in float64), yet all are finite
+    m = _module("knownness")
+    obs = torch.full((3, 4), 60000.0, dtype=torch.float16)
+    m.observe(obs, torch.tensor([0, 1, 0]))
+    bad = obs.clone()
+    bad[1, 2] = float("inf")
+    with pytest.raises(ValueError, match=r"^obs\[1, 2\] = inf is not finite"):
+        m.observe(bad, torch.tensor([0, 1, 0]))

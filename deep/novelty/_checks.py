@@ -10,6 +10,9 @@ from tabular._validation import check_scalar_int
 
 #: Floating dtypes whose CPU tensors numpy can view without a copy.
 _NUMPY_FLOATS = (torch.float16, torch.float32, torch.float64)
+#: Signed integer dtypes and the unsigned numpy dtype of the same width (the range check).
+_SIGNED = {torch.int64: np.uint64, torch.int32: np.uint32, torch.int16: np.uint16,
+           torch.int8: np.uint8, torch.uint8: np.uint8}  # fmt: skip
 
 __all__ = ["check_obs_shape", "check_obs", "check_actions"]
 
@@ -40,8 +43,15 @@ def check_obs(obs: object, obs_shape: tuple[int, ...], name: str = "obs") -> tor
         raise ValueError(
             f"{name} must have shape (B, {', '.join(map(str, obs_shape))}), got {tuple(obs.shape)}"
         )
-    if obs.device.type == "cpu" and obs.dtype in _NUMPY_FLOATS:
-        ok = bool(np.isfinite(obs.detach().numpy()).all())  # a third of torch's time, small B
+    if obs.dtype in _NUMPY_FLOATS and obs.device.type == "cpu":
+        a = (obs.detach() if obs.requires_grad else obs).numpy()
+        if obs.dtype == torch.float64:
+            ok = bool(np.isfinite(a).all())
+        else:
+            # A finite sum proves every entry finite (NaN and inf propagate through a sum), and
+            # a float64 sum of float32 or float16 entries cannot overflow: two microseconds
+            # against four for small batches.
+            ok = bool(np.isfinite(np.add.reduce(a, axis=None, dtype=np.float64)))
     else:
         ok = bool(torch.isfinite(obs).all())
     if not ok:
@@ -58,7 +68,11 @@ def check_actions(actions: object, batch: int, n_actions: int) -> torch.Tensor:
         raise TypeError(f"actions must be an integer tensor, got dtype {actions.dtype}")
     if tuple(actions.shape) != (batch,):
         raise ValueError(f"actions must have shape ({batch},), got {tuple(actions.shape)}")
-    if actions.device.type == "cpu" and batch:
+    unsigned = _SIGNED.get(actions.dtype)
+    if unsigned is not None and batch and actions.device.type == "cpu":
+        # viewed as unsigned, a negative entry is larger than any n_actions: one reduction
+        ok = bool(actions.numpy().view(unsigned).max() < n_actions)
+    elif actions.device.type == "cpu" and batch:
         a = actions.numpy()
         ok = bool(a.min() >= 0 and a.max() < n_actions)
     else:
@@ -67,4 +81,4 @@ def check_actions(actions: object, batch: int, n_actions: int) -> torch.Tensor:
         bad = (actions < 0) | (actions >= n_actions)
         i = int(torch.argmax(bad.to(torch.uint8)))
         raise ValueError(f"actions[{i}] = {int(actions[i])} is outside [0, {n_actions})")
-    return actions.to(torch.int64)
+    return actions if actions.dtype == torch.int64 else actions.to(torch.int64)

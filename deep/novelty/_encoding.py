@@ -26,14 +26,27 @@ import torch
 
 from tabular._validation import as_float_array, check_range
 
-__all__ = ["ACTION_ENCODINGS", "action_dim", "features", "check_encoding", "check_bounds"]
+__all__ = ["ACTION_ENCODINGS", "action_dim", "host_rows", "features", "check_encoding",
+           "check_bounds"]  # fmt: skip
 
 ACTION_ENCODINGS = ("index", "onehot")
+#: Floating dtypes numpy can view without a copy.
+_HOST_FLOATS = (torch.float16, torch.float32, torch.float64)
 
 
 def action_dim(n_actions: int, encoding: str) -> int:
     """Number of action features."""
     return 1 if encoding == "index" else n_actions
+
+
+def host_rows(obs: torch.Tensor) -> np.ndarray:
+    """The rows of a batch of observations as a ``(B, k)`` numpy array on the host: a view of
+    a CPU float16, float32 or float64 tensor, else a float64 copy (bfloat16, which numpy lacks,
+    and other devices)."""
+    x = obs.detach()
+    if x.dtype not in _HOST_FLOATS or x.device.type != "cpu":
+        x = x.to(device="cpu", dtype=torch.float64)
+    return x.numpy().reshape(x.shape[0], math.prod(x.shape[1:]))  # B = 0 too
 
 
 def features(
@@ -42,16 +55,23 @@ def features(
     n_actions: int,
     action_scale: float,
     encoding: str,
+    scale: np.ndarray | None = None,
 ) -> np.ndarray:
-    """``(B, k + action_dim)`` float64 state-action vectors (trusted inputs)."""
-    s = obs.detach().flatten(1).cpu().numpy()  # B = 0 too
+    """``(B, k + action_dim)`` float64 state-action vectors (trusted inputs); with ``scale``,
+    the ``(k,)`` diagonal of the metric on the state features, the scaled vectors ``A x``
+    (``A`` is 1 on the action features)."""
+    s = host_rows(obs)
     a = actions.detach().cpu().numpy()
     b, k = s.shape
-    out = np.zeros((b, k + action_dim(n_actions, encoding)))  # one array, filled in place
-    out[:, :k] = s
+    out = np.empty((b, k + action_dim(n_actions, encoding)))  # one array, filled in place
+    if scale is None:
+        out[:, :k] = s
+    else:
+        np.multiply(s, scale, out=out[:, :k])
     if encoding == "index":
         np.multiply(a, action_scale / max(n_actions - 1, 1), out=out[:, k], casting="unsafe")
     else:
+        out[:, k:] = 0.0
         out[np.arange(b), k + a] = action_scale / math.sqrt(2.0)
     return out
 

@@ -40,7 +40,7 @@ import torch
 from tabular.knownness import SCALE_DELTA, adaptive_scale
 
 from ._counts import count_bonus, count_knownness
-from ._encoding import check_bounds
+from ._encoding import check_bounds, host_rows
 from ._options import bound, flag, optional_positive, positive
 from .base import NoveltyModule
 
@@ -140,7 +140,7 @@ class DiscretizedCounts(NoveltyModule):
 
     @staticmethod
     def _np(obs: torch.Tensor) -> np.ndarray:
-        return obs.detach().flatten(1).cpu().numpy().astype(np.float64)  # B = 0 too
+        return host_rows(obs).astype(np.float64)  # B = 0 too
 
     @staticmethod
     def _add(table: dict[tuple[int, ...], int], keys: np.ndarray) -> None:

@@ -30,7 +30,10 @@ nearest-neighbour search.
 
 Nearest neighbours (``method``):
 
-* ``"kdtree"``: a ``scipy.spatial.cKDTree`` over the scaled covering set, rebuilt lazily: new
+* ``"kdtree"``: a ``scipy.spatial.cKDTree`` over the scaled covering set (built by the
+  sliding-midpoint rule, ``balanced_tree=False``: it builds in half the time of the median
+  split and answered 64 queries among 10,000 points about 15% faster; the distances are the
+  same numbers, computed from the same point pairs), rebuilt lazily: new
   points go to an unindexed tail searched by brute force, and the tree is rebuilt at the next
   query once the tail exceeds ``max(256, n / 16)`` points (or after a rescale), so a query costs
   ``O(log n + tail)`` and rebuilds ``O(n log n)`` amortise to ``O(log n)`` per added point.
@@ -63,6 +66,9 @@ __all__ = ["Knownness", "METHODS"]
 METHODS = ("kdtree", "cdist")
 _METHOD = choice(*METHODS)
 _ENCODING = choice(*ACTION_ENCODINGS)
+
+#: Output dtypes numpy can produce, by the dtype of the observations.
+_HOST_DTYPES = {torch.float32: np.float32, torch.float64: np.float64, torch.float16: np.float16}
 
 #: The kd-tree is rebuilt when its unindexed tail exceeds max(TAIL_MIN, n // TAIL_FRACTION).
 TAIL_MIN = 256
@@ -173,6 +179,12 @@ class Knownness(NoveltyModule):
     def _features(self, obs: torch.Tensor, actions: torch.Tensor) -> np.ndarray:
         return features(obs, actions, self.n_actions, self.action_scale, self.action_encoding)
 
+    def _scaled(self, obs: torch.Tensor, actions: torch.Tensor) -> np.ndarray:
+        """``A x`` of each pair ``(B, dim)``, in one pass (the same numbers as
+        ``_features(obs, actions) * A``: ``A`` is 1 on the action features)."""
+        return features(obs, actions, self.n_actions, self.action_scale, self.action_encoding,
+                        scale=self.A[: self.k])  # fmt: skip
+
     def rescale(self) -> None:
         """Adaptive only: set ``A`` from the state ranges observed so far (appendix C.2)."""
         if not (self.adaptive and self.n_observed):
@@ -214,7 +226,7 @@ class Knownness(NoveltyModule):
     def _nearest_kdtree(self, y: np.ndarray) -> np.ndarray:
         tail = self._n - self._n_tree
         if self._tree is None or tail > max(TAIL_MIN, self._n_tree // TAIL_FRACTION):
-            self._tree = cKDTree(self._pts[: self._n] * self.A)
+            self._tree = cKDTree(self._pts[: self._n] * self.A, balanced_tree=False)
             self._n_tree, tail = self._n, 0
         d, _ = self._tree.query(y, k=1)
         if tail:
@@ -246,17 +258,22 @@ class Knownness(NoveltyModule):
 
     # -- queries ----------------------------------------------------------------------------
 
-    def _kappa(self, x: np.ndarray) -> np.ndarray:
-        d_hat = rules.optimistic_d_min(self._nearest(x * self.A), self.eps)  # Eq. 5.8
+    def _kappa(self, y: np.ndarray) -> np.ndarray:
+        """Eq. 5.9's knownness of scaled pairs ``y = A x`` ``(B, dim)``."""
+        d_hat = rules.optimistic_d_min(self._nearest(y), self.eps)  # Eq. 5.8
         return rules.knownness(d_hat, self.d0)  # Eq. 5.9 (Eq. 5.6 at d_hat)
 
     def _knownness(self, obs: torch.Tensor, actions: torch.Tensor) -> torch.Tensor:
-        return torch.from_numpy(self._kappa(self._features(obs, actions))).to(obs.dtype)
+        kappa = self._kappa(self._scaled(obs, actions))
+        if obs.dtype in _HOST_DTYPES:  # numpy's cast: a microsecond against torch's five
+            return torch.from_numpy(kappa.astype(_HOST_DTYPES[obs.dtype], copy=False))
+        return torch.from_numpy(kappa).to(obs.dtype)
 
     def d_min_hat(self, obs: torch.Tensor, actions: torch.Tensor) -> torch.Tensor:
         """Eq. 5.8's ``max(d(x, covering set) - eps, 0)`` of each pair, scaled metric
         (``inf`` before anything is observed), float64 ``(B,)``."""
-        y = self.features(obs, actions) * self.A
+        x = self._obs(obs)
+        y = self._scaled(x, self._actions(actions, x.shape[0], required=True))
         return torch.from_numpy(rules.optimistic_d_min(self._nearest(y), self.eps))
 
     def _bonus(self, obs: torch.Tensor, actions: torch.Tensor | None) -> torch.Tensor:
@@ -279,6 +296,10 @@ class Knownness(NoveltyModule):
         pts = np.asarray(state["points"], dtype=np.float64)
         if pts.ndim != 2 or pts.shape[1] != self.dim:
             raise ValueError(f"points must have shape (n, {self.dim}), got {pts.shape}")
+        scale = np.asarray(state["A"], dtype=np.float64)
+        if scale.shape != (self.dim,) or not np.all(scale[self.k :] == 1.0):
+            raise ValueError(f"A must have shape ({self.dim},) and be 1 on the action features, "
+                             f"got {scale.tolist()}")  # fmt: skip
         self._pts, self._n = pts.copy(), pts.shape[0]
         self.A = np.asarray(state["A"], dtype=np.float64).copy()
         self._lo = np.asarray(state["lo"], dtype=np.float64).copy()

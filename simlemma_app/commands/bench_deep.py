@@ -6,12 +6,15 @@
   ``k``: plain double DQN, DQN + CFN bonuses (rule BBE), and plain DQN without double targets;
   beside them stable-baselines3's DQN on the same environment and hyperparameters (its DQN is
   not double), when it is installed (``pip install --no-deps stable-baselines3 pandas``, which
-  leaves torch 2.13.0 alone; SKIP otherwise), and a *bare pair*: plain torch running only one
-  DQN and one CFN update on fixed tensors of the same shapes, with the same optimisers. Targets:
-  DQN + CFN at least 0.7x the plain DQN's steps per second (the old absolute target of 1,000
-  steps/s with CFN sat at the bare pair's ceiling and is withdrawn), plain DQN at least 1.5x
-  SB3's, and the CFN loop's own overhead, ``1 - networks / total``, where ``networks`` is the
-  time inside the networks' forward, backward and optimizer steps (``timings["networks"]``).
+  leaves torch 2.13.0 alone; SKIP otherwise), and the *bare cycles* (:func:`_bare_cycles`):
+  plain torch running only the networks of one cycle of 4 steps, for plain DQN and for DQN +
+  CFN, on fixed tensors of the same shapes with the same optimisers. Their ratio is the
+  ceiling of the loops' ratio. Targets: DQN + CFN at least 0.7x the plain DQN's steps per
+  second (issue 19; the bare cycles put the ceiling near 0.5x on the benchmark machine, so
+  this row reports how far the target is out of reach), that ratio at least 0.9 of the bare
+  ceiling (the loop adds no more to CFN than to plain DQN), plain DQN at least 1.5x SB3's,
+  and the CFN loop's own overhead, ``1 - networks / total``, where ``networks`` is the time
+  inside the networks' forward, backward and optimizer steps (``timings["networks"]``).
 * **Knownness query.** ``Knownness.knownness`` of a batch of 64 state-action pairs of the point
   maze (2-D states, 4 actions) against 10,000 stored points (``eps = 0``), through the public
   method (validation included), for both nearest-neighbour methods, against scipy's
@@ -35,6 +38,7 @@ import numpy as np
 
 TARGETS = {
     "cfn_over_plain": 0.7,  # DQN + CFN steps/s over the plain DQN's, same configuration
+    "cfn_of_ceiling": 0.9,  # that ratio over the ratio of the bare networks' times
     "plain_over_sb3": 1.5,  # plain DQN steps/s over stable-baselines3's DQN, same settings
     "deep_overhead": 0.25,  # the loop's share of time outside the networks
     "knownness_over_kdtree": 1.5,  # 64 queries against 10,000 points, over cKDTree.query
@@ -44,26 +48,43 @@ TARGETS = {
 BATCH, HIDDEN, EVERY = 64, (256, 256), 4
 
 
-def _bare_pair(obs_dim: int, n_actions: int, d: int = 20):
-    """One step of the two updates in plain torch, as a closure (fixed random tensors)."""
+def _bare_cycles(obs_dim: int, n_actions: int, d: int = 20) -> dict[str, Any]:
+    """What one cycle of 4 environment steps must compute, in plain torch on fixed random
+    tensors (no environment, no replay, no bookkeeping), as closures:
+
+    * ``"plain"``: 4 greedy forward passes of one state, the double-DQN targets (target and
+      online networks on the next states) and one DQN update;
+    * ``"cfn"``: the same, plus the sampled batch's bonus (the frozen prior and ``f_hat`` on
+      the batch and the 4 new states, as :meth:`deep.novelty.CFN.bonus` runs them) and one
+      CFN update;
+    * ``"cfn, prior cached"``: ``"cfn"`` without the prior's forward pass, as if its outputs
+      for the batch's states were cached (the prior is frozen).
+
+    Their ratio of times is the ceiling of the loop's ratio: no loop runs these networks
+    faster than plain torch does."""
     import torch
     from torch import nn
 
     from deep.nets import mlp
 
     gen = torch.Generator().manual_seed(0)
-    q, f_hat, f_prior = mlp(obs_dim, HIDDEN, n_actions), mlp(obs_dim, HIDDEN, d), mlp(
-        obs_dim, HIDDEN, d)
+    q, f_hat, f_prior = (mlp(obs_dim, HIDDEN, n_actions), mlp(obs_dim, HIDDEN, d),
+                         mlp(obs_dim, HIDDEN, d).requires_grad_(False))  # fmt: skip
     q_target = copy.deepcopy(q)
     opt_q = torch.optim.Adam(q.parameters(), lr=1e-4, fused=True)
     opt_f = torch.optim.Adam(f_hat.parameters(), lr=1e-4, fused=True)
     x, x_next = torch.rand(BATCH, obs_dim, generator=gen), torch.rand(BATCH, obs_dim, generator=gen)
+    x_bonus = torch.rand(BATCH + EVERY, obs_dim, generator=gen)
+    one = torch.rand(1, obs_dim, generator=gen)
     a = torch.randint(0, n_actions, (BATCH, 1), generator=gen)
     r = torch.rand(BATCH, generator=gen)
     coins = torch.randint(0, 2, (BATCH, d), generator=gen).float() * 2 - 1
+    prior_x = f_prior(x).detach()
 
-    def step() -> None:
+    def plain() -> None:
         with torch.no_grad():
+            for _ in range(EVERY):
+                q(one).argmax(1)
             best = q(x_next).argmax(1, keepdim=True)
             y = r + 0.99 * q_target(x_next).gather(1, best).squeeze(1)
         loss = nn.functional.smooth_l1_loss(q(x).gather(1, a).squeeze(1), y)
@@ -71,14 +92,26 @@ def _bare_pair(obs_dim: int, n_actions: int, d: int = 20):
         loss.backward()
         nn.utils.clip_grad_norm_(q.parameters(), 10.0)
         opt_q.step()
-        with torch.no_grad():
-            prior = f_prior(x)
-        loss_f = ((f_hat(x) + prior - coins) ** 2).mean()
+
+    def cfn_update() -> None:
+        loss_f = ((f_hat(x) + prior_x - coins) ** 2).mean()
         opt_f.zero_grad(set_to_none=True)
         loss_f.backward()
         opt_f.step()
 
-    return step
+    def cfn() -> None:
+        plain()
+        with torch.no_grad():
+            (f_hat(x_bonus) + f_prior(x_bonus)).pow(2).mean(1).sqrt()
+        cfn_update()
+
+    def cfn_cached() -> None:
+        plain()
+        with torch.no_grad():
+            (f_hat(x_bonus) + prior_x[0]).pow(2).mean(1).sqrt()
+        cfn_update()
+
+    return {"plain": plain, "cfn": cfn, "cfn, prior cached": cfn_cached}
 
 
 def _sb3_dqn(config: Any) -> Any:
@@ -108,8 +141,8 @@ def _sb3_dqn(config: Any) -> Any:
 
 def _loop_speed(rep: Any, quick: bool, k: int) -> None:
     """Plain DQN, DQN + CFN and (when installed) stable-baselines3's DQN on the same
-    configuration, timed in turn (A B C A B C), best of ``k``; the bare pair of updates
-    beside them."""
+    configuration, timed in turn (A B C A B C), best of ``k``; the bare cycles of the
+    networks beside them."""
     import torch
 
     from deep.dqn import DQNConfig, train
@@ -122,16 +155,17 @@ def _loop_speed(rep: Any, quick: bool, k: int) -> None:
         "cfn": DQNConfig(**base, rule="bbe", novelty="cfn", kappa=0.1),
         "plain, not double": DQNConfig(**base, double=False),
     }
-    n_pairs = 200 if quick else 500
-    bare = _bare_pair(256, 4)
+    n_cycles = 100 if quick else 400
+    bare = _bare_cycles(256, 4)
     runs: dict[str, list[tuple[float, float]]] = {name: [] for name in configs}
     sb3_t: list[float] = []
-    bare_t: list[float] = []
+    bare_t: dict[str, list[float]] = {name: [] for name in bare}
     threads = torch.get_num_threads()
     torch.set_num_threads(1)
     try:
         for _ in range(20):  # warm-up of every contestant
-            bare()
+            for cycle in bare.values():
+                cycle()
         for c in configs.values():
             train(DQNConfig(**{**c.to_dict(), "steps": 300}))
         have_sb3 = importlib.util.find_spec("stable_baselines3") is not None  # builds nothing
@@ -145,10 +179,11 @@ def _loop_speed(rep: Any, quick: bool, k: int) -> None:
                 t0 = time.perf_counter()
                 model.learn(total_timesteps=steps)
                 sb3_t.append(time.perf_counter() - t0)
-            t0 = time.perf_counter()
-            for _ in range(n_pairs):
-                bare()
-            bare_t.append((time.perf_counter() - t0) / n_pairs)
+            for name, cycle in bare.items():  # interleaved with the loops, and among themselves
+                t0 = time.perf_counter()
+                for _ in range(n_cycles):
+                    cycle()
+                bare_t[name].append((time.perf_counter() - t0) / n_cycles)
     finally:
         torch.set_num_threads(threads)
     best = {name: min(t) for name, t in runs.items()}
@@ -160,18 +195,29 @@ def _loop_speed(rep: Any, quick: bool, k: int) -> None:
         rep.case("deep", 64, 4, f"{label}, visual gridworld, best of {k}", (total, median),
                  steps, f"{sps[name]:,.0f} steps/s; networks {networks:.2f} s; overhead "
                  f"{1.0 - networks / total:.0%}")  # fmt: skip
-    pair = min(bare_t)
     total, networks = best["cfn"]
     overhead = 1.0 - networks / total
-    per_cycle = total / ((steps - BATCH) / EVERY)
-    rep.case("deep", 64, 4, "bare torch: one DQN + one CFN update", (pair, float(np.median(
-        bare_t))), 1, f"{1 / pair:,.0f} pairs/s; DQN + CFN per 4 steps {per_cycle * 1e3:.2f} "
-        f"ms = {per_cycle / pair:.2f}x one bare pair")  # fmt: skip
+    n_cycles_run = (steps - BATCH) / EVERY
+    bare_best = {name: min(t) for name, t in bare_t.items()}
+    for name, t in bare_t.items():
+        loop = best["plain" if name == "plain" else "cfn"][0] / n_cycles_run
+        rep.case("deep", 64, 4, f"bare torch cycle ({name}): the networks of 4 steps",
+                 (bare_best[name], float(np.median(t))), 1,
+                 f"the {'plain' if name == 'plain' else 'CFN'} loop takes {loop * 1e3:.2f} ms "
+                 f"per 4 steps = {loop / bare_best[name]:.2f}x")  # fmt: skip
+    ceiling = bare_best["plain"] / bare_best["cfn"]
+    ceiling_cached = bare_best["plain"] / bare_best["cfn, prior cached"]
     ratio = sps["cfn"] / sps["plain"]
     rep.target(
         f"DQN + CFN >= {TARGETS['cfn_over_plain']:g}x the plain DQN's steps/s (batch 64, MLP "
-        f"2x256, updates every 4 steps, one core; plain {sps['plain']:,.0f} steps/s)",
+        f"2x256, updates every 4 steps, one core; plain {sps['plain']:,.0f} steps/s; the bare "
+        f"networks allow at most {ceiling:.2f}x, {ceiling_cached:.2f}x with the prior cached)",
         f"{ratio:.2f}x ({sps['cfn']:,.0f} steps/s)", ratio >= TARGETS["cfn_over_plain"], quick,
+    )  # fmt: skip
+    rep.target(
+        f"DQN + CFN's ratio to the plain DQN >= {TARGETS['cfn_of_ceiling']:g} of the bare "
+        f"networks' ratio ({ceiling:.2f}x: the loops add no more to CFN than to plain DQN)",
+        f"{ratio / ceiling:.2f} of it", ratio >= TARGETS["cfn_of_ceiling"] * ceiling, quick,
     )  # fmt: skip
     rep.target(
         f"the DQN + CFN loop's own overhead (outside the networks' forward, backward and "
