@@ -70,6 +70,9 @@ class DQNConfig:
         The bonus scale ``kappa >= 0`` (Sec. 6.2.2; VMI's ``lambda = kappa / (gamma V_MAX)``).
     clip : bool
         Clip targets at ``V_MAX`` (chapter 6, footnote 3).
+    vmi_terminal : {"eq-6.3", "no-optimism"}
+        Rule "vmi" at terminal transitions (:data:`deep.targets.VMI_TERMINALS`): Eq. 6.3's
+        derivation, ``r + gamma w V_MAX`` (default), or ``r``.
     v_max : float, optional
         :math:`V_{MAX}` (= DOIE's :math:`Q_{MAX}`); default ``env.v_max(gamma)`` when the
         environment defines it, else ``r_max / (1 - gamma)``.
@@ -82,6 +85,7 @@ class DQNConfig:
     novelty_kwargs: dict[str, Any] = field(default_factory=dict)
     kappa: float = 0.0
     clip: bool = False
+    vmi_terminal: str = "eq-6.3"
     steps: int = 10_000
     gamma: float = 0.99
     v_max: float | None = None
@@ -197,6 +201,7 @@ def check_config(c: DQNConfig) -> DQNConfig:
     if c.v_max is not None:
         check_number(c.v_max, "v_max", 0.0, lo_open=True, numpy=False)
     check_name(c.loss, "loss", ["huber", "mse"])
+    check_name(c.vmi_terminal, "vmi_terminal", list(targets.VMI_TERMINALS))
     for name in ("env_kwargs", "novelty_kwargs"):
         kw = getattr(c, name)
         if not isinstance(kw, dict):
@@ -428,7 +433,7 @@ def _train(c: DQNConfig, progress: Any, timings: dict[str, float] | None) -> DQN
                     y = targets.target(
                         c.rule, batch.rewards, batch.terminated, q_next_t, c.gamma,
                         q_next_online=q_next_o, bonus=bonus, knownness_next=knownness_next,
-                        scale=c.kappa, v_max=v_max, clip=c.clip,
+                        scale=c.kappa, v_max=v_max, clip=c.clip, vmi_terminal=c.vmi_terminal,
                     )  # fmt: skip
                     q_all = q(batch.obs)
                     q_sa = q_all.gather(1, batch.actions.unsqueeze(1)).squeeze(1)

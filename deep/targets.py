@@ -8,9 +8,13 @@ the novelty of the sampled pair, recomputed when the batch is drawn:
 plain     ``td_target(r, V(s'), gamma_t)`` (Eq. 2.5)
 bbe       ``bbe_target(r, V(s'), kappa * B(s, a), gamma_t)`` (Eq. 2.7): the bonus is added at
           terminal transitions too
-vmi       ``vmi_target(r, V(s'), w, V_MAX, gamma_t)`` with ``w = vmi_weight(kappa, B, gamma,
-          V_MAX)`` (Eq. 6.4-6.5; ``gamma`` the scalar discount in ``lambda``): no optimism at
-          terminal transitions (``gamma_t = 0``)
+vmi       ``vmi_target(r, (1 - terminated) V(s'), w, V_MAX, gamma)`` with ``w = vmi_weight(kappa,
+          B, gamma, V_MAX)`` (Eq. 6.4-6.5; ``gamma`` the scalar discount in ``lambda``): at a
+          terminal transition Eq. 6.3's derivation with the terminal state worth 0 gives
+          ``r + gamma w V_MAX``, the mass ``w`` still entering the absorbing ``s_max``
+          (``vmi_terminal="eq-6.3"``, the default); ``vmi_terminal="no-optimism"`` is the
+          earlier variant, ``vmi_target(r, V(s'), w, V_MAX, gamma_t)``, whose target there is
+          ``r``
 doie      ``doie_target(r, Q_target(s', .), kappa(s', .), Q_MAX, gamma_t)`` (Eq. 5.2): the next
           state's optimistic values :math:`Q^+ = \kappa Q + (1 - \kappa) Q_{MAX}` (Eq. 5.1) with
           the knownness of ``(s', a')`` for every ``a'``; with double DQN ``a'`` is greedy in the
@@ -31,10 +35,14 @@ import torch
 from tabular import rules
 from tabular._validation import real_input
 
-__all__ = ["RULES", "target"]
+__all__ = ["RULES", "VMI_TERMINALS", "target"]
 
 #: Target rules :func:`target` computes.
 RULES = ("plain", "bbe", "vmi", "doie")
+
+#: What "vmi" does at a terminal transition (module docstring): Eq. 6.3's derivation, or no
+#: optimism there.
+VMI_TERMINALS = ("eq-6.3", "no-optimism")
 
 
 def _gather(q: torch.Tensor, a: torch.Tensor) -> torch.Tensor:
@@ -89,6 +97,7 @@ def target(
     scale: float = 0.0,
     v_max: float | None = None,
     clip: bool = False,
+    vmi_terminal: str = "eq-6.3",
 ) -> torch.Tensor:
     """The regression target ``y (B,)`` of ``rule`` for a batch (no gradient flows into it).
 
@@ -112,6 +121,9 @@ def target(
         :math:`V_{MAX}` (= :math:`Q_{MAX}` for "doie"); required by "vmi", "doie" and ``clip``.
     clip : bool, optional
         Clip the target at ``v_max``.
+    vmi_terminal : {"eq-6.3", "no-optimism"}, optional
+        "vmi" at terminal transitions: ``r + gamma w V_MAX`` (Eq. 6.3 with the terminal
+        state worth 0) or ``r`` (module docstring).
 
     Notes
     -----
@@ -126,6 +138,8 @@ def target(
     """
     if rule not in RULES:
         raise ValueError(f"rule must be one of {RULES}, got {rule!r}")
+    if vmi_terminal not in VMI_TERMINALS:
+        raise ValueError(f"vmi_terminal must be one of {VMI_TERMINALS}, got {vmi_terminal!r}")
     gamma = _number(gamma, "gamma", 0.0, hi=1.0)
     rewards = _tensor(rewards, "rewards", None)
     b = rewards.shape[0]
@@ -171,7 +185,10 @@ def target(
                 y = rules.bbe_target(rewards, v_next, scale * bonus, gamma_t)
             else:  # "vmi"
                 w = rules.vmi_weight(scale, bonus, gamma, v_max)
-                y = rules.vmi_target(rewards, v_next, w, v_max, gamma_t)
+                if vmi_terminal == "eq-6.3":  # a terminal s' is worth 0; s_max keeps V_MAX
+                    y = rules.vmi_target(rewards, v_next * (1.0 - terminated), w, v_max, gamma)
+                else:
+                    y = rules.vmi_target(rewards, v_next, w, v_max, gamma_t)
         if clip:
             y = rules.clip_target(y, v_max)
         return y

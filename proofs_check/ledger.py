@@ -22,7 +22,8 @@ sampled, adversarial or symbolic but not a complete chain. The report never prin
 
 The status vocabulary (:class:`Status`): *holds*; *holds and tight*; *holds, but the printed
 proof or text has an error*; *false as printed*; *not checkable here*; for measured claims
-*reproduced at small scale* and *not reproduced at small scale*; and *definition*, the status
+*reproduced at small scale*, *not reproduced at small scale* and *inconclusive at small scale*
+(the interval of a pre-registered test straddles its criterion); and *definition*, the status
 of an entry that records a numbered equation defining something (an update rule, a premise,
 a quantity) rather than asserting it. A definition cannot be true or false; its entry says what
 the definition is and which code implements it, and its checks compute that the implementing
@@ -69,16 +70,19 @@ class Status(enum.StrEnum):
     TEXT_ERROR = "holds, but the printed proof or text has an error"
     FALSE = "false as printed"
     NOT_CHECKABLE = "not checkable here"
-    #: The two statuses of a *measured* claim (an experimental statement, decided by the
-    #: records of a validation run, :mod:`deep.validate`); neither is a failure of the ledger.
+    #: The three statuses of a *measured* claim (an experimental statement, decided by the
+    #: records of a validation run, :mod:`deep.validate`; the same words as its verdicts);
+    #: none is a failure of the ledger.
     REPRODUCED = "reproduced at small scale"
     NOT_REPRODUCED = "not reproduced at small scale"
+    INCONCLUSIVE = "inconclusive at small scale"
     #: A numbered equation that defines something; its checks show the code computes it.
     DEFINITION = "definition"
 
 
 #: The statuses a measured claim can earn.
-MEASURED_STATUSES = (Status.REPRODUCED.value, Status.NOT_REPRODUCED.value)
+MEASURED_STATUSES = (Status.REPRODUCED.value, Status.NOT_REPRODUCED.value,
+                     Status.INCONCLUSIVE.value)  # fmt: skip
 
 
 #: Kinds of check; every :class:`Evidence` names one. ``"proof-step"`` is a sampled audit of
@@ -200,9 +204,11 @@ class Claim:
         Registered by :func:`check`.
     measured : bool
         An experimental statement: its checks are measurements (``kind="measurement"``,
-        ``details["reproduced"]``), and the status it earns is :attr:`Status.REPRODUCED` or
-        :attr:`Status.NOT_REPRODUCED` from the records, whichever it is (``status`` is only the
-        thesis's expectation; a claim that does not reproduce is a result, not a failure).
+        ``details["verdict"]``, and ``details["reproduced"]``, ``None`` when it cannot be
+        measured here), and the status it earns is :attr:`Status.REPRODUCED`,
+        :attr:`Status.NOT_REPRODUCED` or :attr:`Status.INCONCLUSIVE` from the records,
+        whichever it is (``status`` is only the thesis's expectation; a claim that does not
+        reproduce is a result, not a failure).
     """
 
     id: str
@@ -235,7 +241,7 @@ def claim(
         raise ValueError(f"claim id {id!r} is registered twice")
     if status in (Status.TEXT_ERROR, Status.FALSE) and not erratum:
         raise ValueError(f"claim {id!r} has status {status.value!r} but no erratum text")
-    if measured != (Status(status) in (Status.REPRODUCED, Status.NOT_REPRODUCED)):
+    if measured != (Status(status).value in MEASURED_STATUSES):
         raise ValueError(f"claim {id!r}: measured claims, and only they, take a measured status")
     c = Claim(id, reference, statement, Status(status), erratum, ours, measured=measured)
     REGISTRY[id] = c

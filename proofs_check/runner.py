@@ -145,7 +145,14 @@ def _earned(c: Claim, evidence: list[dict[str, Any]]) -> str:
         flags = [e["details"].get("reproduced") for e in evidence]
         if any(f is None for f in flags):
             return Status.NOT_CHECKABLE.value  # the experiment cannot run here (no torch)
-        return (Status.REPRODUCED if all(flags) else Status.NOT_REPRODUCED).value
+        # each measurement's verdict (older evidence has only the flag); one not reproduced
+        # decides, then one inconclusive
+        words = [e["details"].get("verdict") or (Status.REPRODUCED.value if f else
+                 Status.NOT_REPRODUCED.value) for e, f in zip(evidence, flags, strict=True)]
+        for status in (Status.NOT_REPRODUCED, Status.INCONCLUSIVE):
+            if status.value in words:
+                return status.value
+        return Status.REPRODUCED.value
     return Status(c.status).value
 
 

@@ -871,6 +871,12 @@ def main(argv: Sequence[str] | None = None) -> int:
         head = f"simlemma {args.command}: error: "
         print(head + short_message(_os_error_text(exc), MAX_LINE - len(head)), file=sys.stderr)
         return 2
+    except (RuntimeError, ArithmeticError) as exc:  # a computation that failed: one line too
+        _remove_created()
+        msg = exc.args[0] if exc.args else type(exc).__name__
+        head = f"simlemma {args.command}: failed: "
+        print(head + short_message(str(msg), MAX_LINE - len(head)), file=sys.stderr)
+        return 1
     finally:
         _OUTPUTS.clear()
         _CREATED.clear()

@@ -477,9 +477,10 @@ _MEASURED_INTRO = (
     "The experimental statements of chapters 3, 5 and 6, measured by the validation runs of "
     "`simlemma validate` (the DQN and novelty modules of the deep layer, on CPU, in minutes). "
     "Each states the thesis's claim and a pass criterion fixed before running; its status is "
-    "computed from the records, whichever way they point: \"reproduced at small scale\" or "
-    "\"not reproduced at small scale\". A non-reproduction at this scale is a result, not a "
-    "refutation of the thesis's GPU-scale experiments."
+    "computed from the records, whichever way they point: \"reproduced at small scale\", "
+    "\"not reproduced at small scale\", or \"inconclusive at small scale\" when the interval "
+    "of a pre-registered test straddles its criterion. A non-reproduction at this scale is a "
+    "result, not a refutation of the thesis's GPU-scale experiments."
 )
 
 

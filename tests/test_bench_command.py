@@ -52,3 +52,28 @@ def test_quick_targets_are_never_full_size():
     rep.target("x", "1", False, quick=True)
     rep.target("y", "1", False, quick=False)
     assert [t["full_size"] for t in rep.targets] == [False, True]
+
+
+@pytest.mark.skipif(not __import__("os").path.exists("/proc/self/status"), reason="needs /proc")
+def test_the_memory_run_reports_its_own_peak_not_its_parents():
+    # A child inherits its parent's resident-set high-water mark at fork, so wait4's
+    # ru_maxrss of a small command run from a large process reports the large process: the
+    # deep memory row once printed 1,377 MB for a 759 MB run that way.
+    import os
+    import subprocess
+    import sys
+
+    import numpy as np
+
+    from simlemma_app.commands.bench_deep import _MEMORY_RUN
+
+    ballast = np.ones(400 * 2**20 // 8)  # this process grows by 400 MB
+    proc = subprocess.Popen([sys.executable, "-c", _MEMORY_RUN, "--help"],
+                            stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+    _, status, usage = os.wait4(proc.pid, 0)
+    err = proc.stderr.read()
+    assert os.waitstatus_to_exitcode(status) == 0
+    own = [int(x.split()[1]) for x in err.splitlines() if x.startswith("SIMLEMMA_PEAK_KB")]
+    assert len(own) == 1 and own[0] < 300 * 1024, err
+    assert usage.ru_maxrss > 400 * 1024  # the inherited figure the benchmark no longer uses
+    assert ballast.sum() > 0

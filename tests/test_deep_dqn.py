@@ -54,15 +54,65 @@ def test_bbe_target_adds_the_scaled_bonus_even_at_terminals(seed):
 
 
 @pytest.mark.parametrize("seed", range(3))
-def test_vmi_target_interpolates_and_adds_nothing_at_terminals(seed):
+def test_vmi_target_interpolates_and_keeps_eq_6_3s_optimism_at_terminals(seed):
     r, term, qt, _, b, _ = _batch(seed)
     y = targets.target("vmi", r, term, qt, 0.9, bonus=b, scale=2.0, v_max=12.0)
     w = np.clip(2.0 / (0.9 * 12.0) * b.numpy(), 0, 1)  # gamma in lambda is the scalar discount
+    v = qt.max(1).values.numpy()
+    # Eq. 6.3 with a terminal next state worth 0: the mass w still enters s_max (V_MAX)
+    expected = r.numpy() + 0.9 * (w * 12.0 + (1 - w) * (1 - term.numpy()) * v)
+    np.testing.assert_allclose(y, expected)
+    dead = (term == 1).numpy()
+    assert dead.any() and (w[dead] > 0).all()
+    np.testing.assert_allclose(y[dead], r.numpy()[dead] + 0.9 * w[dead] * 12.0)
+
+
+@pytest.mark.parametrize("seed", range(3))
+def test_vmi_target_without_terminal_optimism_is_r_at_terminals(seed):
+    r, term, qt, _, b, _ = _batch(seed)
+    y = targets.target("vmi", r, term, qt, 0.9, bonus=b, scale=2.0, v_max=12.0,
+                       vmi_terminal="no-optimism")  # fmt: skip
+    w = np.clip(2.0 / (0.9 * 12.0) * b.numpy(), 0, 1)
     v = qt.max(1).values.numpy()
     expected = r.numpy() + 0.9 * (1 - term.numpy()) * (w * 12.0 + (1 - w) * v)
     np.testing.assert_allclose(y, expected)
     dead = (term == 1).numpy()
     np.testing.assert_allclose(y[dead], r[dead])
+
+
+@pytest.mark.parametrize("dtype", [torch.float32, torch.float64])
+def test_the_two_vmi_terminal_variants_agree_bit_for_bit_off_terminals(dtype):
+    r, _, qt, _, b, _ = _batch(3)
+    term = torch.zeros_like(r)
+    r, term, qt, b = (x.to(dtype) for x in (r, term, qt, b))
+    kw = dict(bonus=b, scale=2.0, v_max=12.0)
+    a = targets.target("vmi", r, term, qt, 0.99, **kw)
+    c = targets.target("vmi", r, term, qt, 0.99, vmi_terminal="no-optimism", **kw)
+    assert torch.equal(a, c)
+
+
+def test_vmi_at_a_terminal_transition_is_the_tabular_backup_into_a_zero_absorbing_state():
+    # A one-state task whose only action ends the episode with reward r: as a tabular model,
+    # it moves to an absorbing state worth 0. Eq. 6.3's backup there, by the tabular rule
+    # (VMI with s_max appended), is what the deep target gives at a terminal transition.
+    from tabular import rules
+
+    r, w, v_max, gamma = 0.25, 0.4, 10.0, 0.9
+    p_next = np.array([1.0])  # all mass on the absorbing state, worth 0
+    tabular_value = rules.vmi_expectation(r, p_next, np.array([0.0]), gamma, w, v_max)
+    bonus = torch.tensor([w * gamma * v_max])  # kappa = 1: w = bonus / (gamma V_MAX)
+    y = targets.target("vmi", torch.tensor([r], dtype=torch.float64), torch.tensor([1.0]),
+                       torch.tensor([[123.0]], dtype=torch.float64), gamma, bonus=bonus,
+                       scale=1.0, v_max=v_max)  # fmt: skip
+    np.testing.assert_allclose(float(y[0]), float(tabular_value), rtol=1e-12)
+    np.testing.assert_allclose(float(y[0]), r + gamma * w * v_max, rtol=1e-12)
+
+
+def test_an_unknown_vmi_terminal_variant_is_refused_by_name():
+    r, term, qt, _, b, _ = _batch(0)
+    with pytest.raises(ValueError, match=r"^vmi_terminal must be one of .*got 'zero'"):
+        targets.target("vmi", r, term, qt, 0.9, bonus=b, scale=1.0, v_max=12.0,
+                       vmi_terminal="zero")  # fmt: skip
 
 
 @pytest.mark.parametrize("seed", range(3))

@@ -212,9 +212,11 @@ class _Spies:
             k = self.module.knownness_all_trusted(x)
             return int(rules.doie_action(q, k, V_MAX)[0])  # Eq. 5.3, current pairs
 
-    def formula(self, qt, qo, knownness, bonus, gamma, kappa, batch) -> torch.Tensor:
+    def formula(self, qt, qo, knownness, bonus, gamma, kappa, batch,
+                vmi_terminal=None) -> torch.Tensor:  # fmt: skip
         """The rule's target from tabular.rules on explicit inputs (deep.targets' table)."""
         c = self.c
+        vmi_terminal = c.vmi_terminal if vmi_terminal is None else vmi_terminal
         gamma_t = gamma * (1.0 - batch.terminated)
         r = batch.rewards
         if c.rule == "doie":
@@ -232,7 +234,10 @@ class _Spies:
                 y = rules.bbe_target(r, v, kappa * bonus, gamma_t)  # Eq. 2.7
             else:
                 w = rules.vmi_weight(kappa, bonus, gamma, V_MAX)  # Eq. 6.5
-                y = rules.vmi_target(r, v, w, V_MAX, gamma_t)  # Eq. 6.4
+                if vmi_terminal == "eq-6.3":  # a terminal s' worth 0, s_max still V_MAX
+                    y = rules.vmi_target(r, v * (1.0 - batch.terminated), w, V_MAX, gamma)
+                else:
+                    y = rules.vmi_target(r, v, w, V_MAX, gamma_t)  # Eq. 6.4
         return rules.clip_target(y, V_MAX) if c.clip else y
 
     def check_target(self, y: torch.Tensor) -> None:
@@ -272,6 +277,10 @@ class _Spies:
                 self.formula(qt, qo, kn, bonus_n, c.gamma, c.kappa, b), want))  # fmt: skip
             self._power("gamma and kappa exchanged", _differs(
                 self.formula(qt, qo, kn, bonus, c.kappa, c.gamma, b), want))  # fmt: skip
+        if c.rule == "vmi":
+            other = "no-optimism" if c.vmi_terminal == "eq-6.3" else "eq-6.3"
+            self._power("the other vmi_terminal variant", _differs(
+                self.formula(qt, qo, kn, bonus, c.gamma, c.kappa, b, other), want))  # fmt: skip
         # the target network is the online one as of the last copy (every TARGET_EVERY steps)
         params = [p.detach() for p in target_net.parameters()]
         if self.steps <= TARGET_EVERY:
@@ -365,15 +374,21 @@ def test_doie_bootstraps_from_the_knownness_of_the_next_observations(monkeypatch
     assert spies.power == {k: True for k in spies.power} and "knownness at obs" in spies.power
 
 
-@pytest.mark.parametrize("rule", ["bbe", "vmi"])
-def test_bonus_rules_use_the_sampled_pairs_bonus_and_the_scalar_discount(monkeypatch, rule):
+@pytest.mark.parametrize(("rule", "vmi_terminal"), [("bbe", "eq-6.3"), ("vmi", "eq-6.3"),
+                                                   ("vmi", "no-optimism")])  # fmt: skip
+def test_bonus_rules_use_the_sampled_pairs_bonus_and_the_scalar_discount(
+    monkeypatch, rule, vmi_terminal
+):
     """Eq. 2.7 (``kappa B(s, a)``) and Eq. 6.4-6.5 (``lambda = kappa / (gamma V_MAX)`` with the
-    scalar ``gamma``; ``gamma (1 - terminated)`` in the bootstrap only)."""
-    spies, rec = _run(monkeypatch, rule, clip=rule == "bbe")
+    scalar ``gamma``; ``gamma (1 - terminated)`` in the bootstrap only; VMI at terminal
+    transitions as the configuration's ``vmi_terminal`` says)."""
+    spies, rec = _run(monkeypatch, rule, clip=rule == "bbe", vmi_terminal=vmi_terminal)
     for k in ("bonus at next_obs", "gamma and kappa exchanged", "target net at obs",
               "online net for the bootstrap", "rewards and terminated exchanged",
               "terminal transitions"):  # fmt: skip
         assert spies.power[k], k
+    if rule == "vmi":
+        assert spies.power["the other vmi_terminal variant"]
     assert rec.bonus_max > 0
 
 

@@ -59,7 +59,8 @@ def _expected(rule, d, gamma=0.9, scale=0.5, v_max=10.0, double=False, clip=Fals
             y = r + scale * d["bonus"] + g * v
         else:
             w = np.clip(scale / (gamma * v_max) * d["bonus"], 0.0, 1.0)
-            y = r + g * (w * v_max + (1 - w) * v)
+            # Eq. 6.3 with a terminal next state worth 0 (vmi_terminal="eq-6.3")
+            y = r + gamma * (w * v_max + (1 - w) * (1.0 - d["terminated"]) * v)
     return np.minimum(y, v_max) if clip else y
 
 

@@ -104,3 +104,19 @@ def test_the_resource_trackers_cleanup_warnings_are_silenced_for_child_processes
          "1, module='joblib.externals.loky.backend.resource_tracker')"],
         capture_output=True, text=True, check=True)  # fmt: skip
     assert out.stderr == ""
+
+
+@pytest.mark.parametrize("exc", [RuntimeError("certificate x does not match the text that was "
+                                              "solved; rerun simlemma check"),
+                                 FloatingPointError("the iterates became non-finite")])
+def test_a_computation_that_fails_is_one_line_not_a_traceback(exc, capsys, monkeypatch):
+    from simlemma_app import cli
+
+    def boom(args):
+        raise exc
+
+    monkeypatch.setattr(cli, "cmd_bounds", boom)
+    assert cli.main(["bounds", "--gamma", "0.9", "--eps-t", "0.2", "--eps-r", "0.1"]) == 1
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "Traceback" not in err
+    assert err.startswith("simlemma bounds: failed: ") and str(exc)[:20] in err

@@ -13,8 +13,8 @@ from simlemma import bounds
 def test_vmi_lambda_uses_the_scalar_discount_even_at_terminal_transitions():
     """Eq. 6.5: ``lambda = kappa / (gamma V_MAX)`` with the scalar ``gamma``, not the per-sample
     ``gamma (1 - terminated)``: at a terminal transition the weight stays finite, and with a
-    zero bonus (or ``kappa = 0``) the target is the reward exactly (Eq. 6.4 with
-    ``gamma_t = 0``)."""
+    zero bonus (or ``kappa = 0``) the target is the reward exactly, in both terminal variants
+    (Eq. 6.3's ``r + gamma w V_MAX``, and ``r`` without terminal optimism)."""
     torch = pytest.importorskip("torch")
     from deep import targets
 
@@ -22,13 +22,18 @@ def test_vmi_lambda_uses_the_scalar_discount_even_at_terminal_transitions():
     term = torch.tensor([1.0, 1.0, 0.0, 1.0])
     q_next = torch.tensor([[1.0, 3.0], [2.0, 0.5], [4.0, 1.0], [0.0, 0.0]])
     bonus = torch.tensor([0.0, 0.3, 0.2, 0.0])
+    alive = 1 - term.numpy()
     for kappa in (0.0, 0.7):
-        y = targets.target("vmi", r, term, q_next, 0.9, bonus=bonus, scale=kappa, v_max=10.0)
-        assert torch.isfinite(y).all()
         w = np.clip(kappa / (0.9 * 10.0) * bonus.numpy(), 0.0, 1.0)
         v = q_next.max(1).values.numpy()
-        expected = r.numpy() + 0.9 * (1 - term.numpy()) * (w * 10.0 + (1 - w) * v)
-        np.testing.assert_allclose(y.numpy(), expected, rtol=1e-6)
+        for variant, expected in (
+            ("eq-6.3", r.numpy() + 0.9 * (w * 10.0 + (1 - w) * alive * v)),
+            ("no-optimism", r.numpy() + 0.9 * alive * (w * 10.0 + (1 - w) * v)),
+        ):
+            y = targets.target("vmi", r, term, q_next, 0.9, bonus=bonus, scale=kappa,
+                               v_max=10.0, vmi_terminal=variant)  # fmt: skip
+            assert torch.isfinite(y).all()
+            np.testing.assert_allclose(y.numpy(), expected, rtol=1e-6)
 
 
 # ---------------------------------------------------------------- tabular fixed points

@@ -516,8 +516,9 @@ def test_bench_quick_runs_and_writes_json(tmp_path, capsys):
 
 
 def test_bench_quick_reports_the_deep_targets(tmp_path):
-    """The deep section measures its five targets (timings are not asserted); the SB3 one
-    is SKIP when stable-baselines3 is not installed."""
+    """The deep section measures its six targets (timings are not asserted), among them the
+    CFN ratio against the bare networks' ceiling; the SB3 one is SKIP when
+    stable-baselines3 is not installed."""
     pytest.importorskip("torch")
     from simlemma_app.cli import main
 
@@ -525,8 +526,9 @@ def test_bench_quick_reports_the_deep_targets(tmp_path):
     assert main(["bench", "--quick", "--only", "deep", "--json", str(out)]) == 0
     report = json.loads(out.read_text())["targets"]
     targets = [t["target"] for t in report]
-    assert len(targets) == 5
+    assert len(targets) == 6
     assert any("steps/s" in t for t in targets) and any("knownness" in t for t in targets)
+    assert any("bare networks' ratio" in t for t in targets)
     sb3 = next(t for t in report if "stable-baselines3" in t["target"])
     assert (sb3["pass"] is None) == (importlib.util.find_spec("stable_baselines3") is None)
 

@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import json
 
+import numpy as np
 import pytest
 
 pytest.importorskip("torch")
@@ -129,6 +130,66 @@ def test_an_out_path_that_is_a_file_is_refused(tmp_path, capsys):
     f.write_text("")
     assert main(["validate", "vmi-vs-bbe", "--out", str(f), "--no-progress"]) == 2
     assert "out" in capsys.readouterr().err
+
+
+def test_a_measured_claim_earns_the_combined_verdict_of_its_measurements(monkeypatch):
+    """One not reproduced measurement decides; then one inconclusive; none is a failure."""
+    from proofs_check.ledger import REGISTRY, Evidence, Status, all_claims
+    from proofs_check.runner import run_ledger
+
+    all_claims()
+    c = REGISTRY["fig-6.1-robust"]
+    R, N, U = base.REPRODUCED, base.NOT_REPRODUCED, base.INCONCLUSIVE
+    for words, status in (([R, R], Status.REPRODUCED), ([R, U], Status.INCONCLUSIVE),
+                          ([U, N], Status.NOT_REPRODUCED), ([N, R], Status.NOT_REPRODUCED),
+                          ([U], Status.INCONCLUSIVE)):  # fmt: skip
+        checks = []
+        for i, w in enumerate(words):
+            def fake(profile, w=w):
+                return Evidence(kind="measurement", passed=True, summary="synthetic",
+                                details={"reproduced": w == R, "verdict": w})  # fmt: skip
+
+            checks.append((f"fake{i}", fake))
+        monkeypatch.setattr(c, "checks", checks)
+        res = run_ledger("quick", only=[c.id])
+        assert res.claims[0].status == status.value and res.claims[0].ok and not res.failed
+
+
+def test_the_verdict_words_are_the_ledgers_measured_statuses():
+    from deep.validate import stats
+    from proofs_check.ledger import MEASURED_STATUSES
+
+    assert tuple(base.VERDICTS) == MEASURED_STATUSES
+    assert (stats.REPRODUCED, stats.NOT_REPRODUCED, stats.INCONCLUSIVE) == base.VERDICTS
+
+
+def test_a_verdict_from_a_straddling_interval_is_inconclusive():
+    from deep.validate.stats import Criterion
+
+    crit = Criterion("difference of means", 0.0, ">", 4, "the interval lies at or below 0")
+    strata = [np.array([0.0, 1.0, -1.0, 0.5]), np.array([0.2, -0.3, 0.1, 0.0])]
+
+    def diff(a, b):
+        return float(np.mean(a) - np.mean(b))
+
+    v = base.Verdict.from_test("a claim", "Sec. 0", crit.evaluate(strata, diff), {"n": 4})
+    assert v.passed is None and v.verdict == base.INCONCLUSIVE
+    d = v.to_dict()
+    assert d["verdict"] == base.INCONCLUSIVE and d["passed"] is None
+    assert d["numbers"]["n"] == 4 and d["numbers"]["interval"]["low"] < 0 < d["numbers"][
+        "interval"]["high"]
+    assert d["criterion"] == crit.describe()
+    shifted = [strata[0] + 10.0, strata[1]]
+    assert base.Verdict.from_test("c", "r", crit.evaluate(shifted, diff)).passed is True
+    with pytest.raises(ValueError, match=r"^result\['verdict'\] = 'maybe' is not one of"):
+        base.Verdict.from_test("c", "r", {"verdict": "maybe", "criterion": "", "interval": {}})
+
+
+def test_combining_verdicts_refuses_nothing_and_unknown_words():
+    with pytest.raises(ValueError, match="at least one verdict"):
+        base.combine([])
+    with pytest.raises(ValueError, match=r"^verdict 'holds' is not one of"):
+        base.combine([base.REPRODUCED, "holds"])
 
 
 def test_a_measured_claim_earns_either_status_and_neither_is_a_failure(monkeypatch):

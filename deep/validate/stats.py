@@ -33,6 +33,8 @@ from typing import Any
 import numpy as np
 from scipy import stats
 
+from .base import INCONCLUSIVE, NOT_REPRODUCED, REPRODUCED
+
 __all__ = [
     "REPRODUCED",
     "NOT_REPRODUCED",
@@ -46,10 +48,7 @@ __all__ = [
     "Criterion",
 ]
 
-#: The three verdicts of a measured claim.
-REPRODUCED = "reproduced at small scale"
-NOT_REPRODUCED = "not reproduced at small scale"
-INCONCLUSIVE = "inconclusive at small scale"
+#: The three verdicts of a measured claim are :mod:`deep.validate.base`'s.
 
 #: How an effect must lie against its threshold for the claim to hold.
 DIRECTIONS = (">", "<")

@@ -69,8 +69,9 @@ def measured_evidence(
     experiment: str, profile: Profile, select: Callable[[dict[str, Any]], bool]
 ) -> Evidence:
     """Evidence from the verdicts of ``experiment`` that ``select`` picks (a verdict dict ->
-    bool): ``details["reproduced"]`` is whether all of them are reproduced (``None`` when the
-    experiment cannot run here)."""
+    bool): ``details["verdict"]`` is their combined verdict (:func:`deep.validate.base.combine`)
+    and ``details["reproduced"]`` whether it is "reproduced" (``None`` when the experiment
+    cannot run here)."""
     if importlib.util.find_spec("torch") is None:
         return Evidence(kind="measurement", passed=True,
                         summary="needs torch (pip install -e '.[deep]'): not measured here",
@@ -86,7 +87,10 @@ def measured_evidence(
         return Evidence(kind="measurement", passed=False,
                         summary=f"no verdict of {experiment} matches this claim",
                         details={"reproduced": False, "experiment": experiment})  # fmt: skip
-    reproduced = all(v["passed"] for v in chosen)
+    from deep.validate.base import REPRODUCED, combine
+
+    verdict = combine([v["verdict"] for v in chosen])
+    reproduced = verdict == REPRODUCED
 
     def fmt(x: Any) -> str:
         return f"{x:.3g}" if isinstance(x, float) else str(x)
@@ -101,6 +105,6 @@ def measured_evidence(
         summary=f"{experiment} ({summary['profile']} profile, {summary['seeds']} seed(s)): "
         + text,
         instances=summary["runs"],
-        details={"reproduced": reproduced, "experiment": experiment,
+        details={"reproduced": reproduced, "verdict": verdict, "experiment": experiment,
                  "profile": summary["profile"], "verdicts": chosen},
     )  # fmt: skip

@@ -23,9 +23,10 @@ Cases:
   solve      tabular.solve against pymdptoolbox, both to the same certified sup-norm error.
   commands   'simlemma check' (quick profile) and 'simlemma figures', wall time.
   threads    the measured serial/parallel break-even of the compiled kernels.
-  deep       the deep-RL layer on one torch thread: DQN + CFN steps per second and the loop's
-             overhead beside a bare torch loop of the same two updates, the knownness query
-             against 10,000 points, the peak memory of a 100,000-step run
+  deep       the deep-RL layer on one torch thread: plain DQN, DQN + CFN and stable-
+             baselines3's DQN in steps per second, beside the bare torch networks of one
+             4-step cycle (the ceiling of the CFN/plain ratio), the knownness query against
+             10,000 points, the peak memory of a 100,000-step run
              (simlemma_app/commands/bench_deep.py).
 
 --quick runs every case at a small size (a smoke test for CI; its targets are marked as not

@@ -21,14 +21,15 @@
   ``cKDTree.query`` alone on the same scaled points and queries (the floor), interleaved.
   Target: at most 1.5x the floor.
 * **Memory.** The peak resident memory of ``simlemma deep run`` for 100,000 steps with CFN on the
-  visual gridworld, a separate process (``os.wait4``'s ``ru_maxrss``).
+  visual gridworld, a separate process that reports its own ``VmHWM`` (Linux; see
+  :data:`_MEMORY_RUN` for why not ``ru_maxrss``).
 """
 
 from __future__ import annotations
 
 import copy
 import importlib.util
-import os
+import resource
 import subprocess
 import sys
 import time
@@ -294,21 +295,47 @@ def _knownness(rep: Any, quick: bool, k: int) -> None:
         torch.set_num_threads(threads)
 
 
+#: The memory run: the command, then (Linux) its own peak resident set read from
+#: ``/proc/self/status`` as it exits. ``ru_maxrss`` from ``wait4`` is not used on Linux: a
+#: child inherits its parent's resident-set high-water mark at fork, so after a benchmark
+#: process has grown (a full run holds S = 3000 models) it reported the parent's size.
+_MEMORY_RUN = """
+import sys
+from simlemma_app.cli import main
+try:
+    code = main()
+finally:
+    try:
+        with open("/proc/self/status") as f:
+            peak = [line.split()[1] for line in f if line.startswith("VmHWM:")]
+        sys.stderr.write(f"SIMLEMMA_PEAK_KB {peak[0]}\\n")
+    except (OSError, IndexError):  # no /proc (not Linux)
+        pass
+raise SystemExit(code)
+"""
+
+
 def _memory(rep: Any, quick: bool) -> None:
     steps = 1_000 if quick else 100_000
-    argv = [sys.executable, "-c", "from simlemma_app.cli import main; raise SystemExit(main())",
+    argv = [sys.executable, "-c", _MEMORY_RUN,
             "deep", "run", "--env", "visual-gridworld", "--rule", "bbe", "--novelty", "cfn",
             "--kappa", "0.1", "--steps", str(steps), "--no-progress"]  # fmt: skip
     t0 = time.perf_counter()
-    proc = subprocess.Popen(argv, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
-    _, status, usage = os.wait4(proc.pid, 0)
-    proc.returncode = os.waitstatus_to_exitcode(status)
+    proc = subprocess.Popen(argv, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+    err = proc.communicate()[1]
     wall = time.perf_counter() - t0
     if proc.returncode != 0:
         raise RuntimeError(f"the memory run {' '.join(argv[3:])} exited with {proc.returncode}")
-    peak_mb = usage.ru_maxrss / 1024  # kilobytes on Linux
+    peak = [line.split()[1] for line in err.splitlines() if line.startswith("SIMLEMMA_PEAK_KB")]
+    if peak:
+        peak_mb, how = int(peak[0]) / 1024, "its own VmHWM"
+    else:  # no /proc: the child's ru_maxrss, which counts the parent's size at fork
+        peak_mb = resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss / 1024
+        how = "ru_maxrss of the children (includes this process's size at fork)"
+        if sys.platform == "darwin":
+            peak_mb /= 1024  # bytes there
     rep.case("deep", 64, 4, f"simlemma deep run, {steps:,} steps, CFN", (wall, wall), steps,
-             f"peak RSS {peak_mb:,.0f} MB")  # fmt: skip
+             f"peak RSS {peak_mb:,.0f} MB ({how})")  # fmt: skip
     rep.target(f"peak memory of a {steps:,}-step DQN + CFN run < "
                f"{TARGETS['deep_peak_mb']:,.0f} MB", f"{peak_mb:,.0f} MB",
                peak_mb < TARGETS["deep_peak_mb"], quick)  # fmt: skip

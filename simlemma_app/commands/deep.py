@@ -84,7 +84,8 @@ def cmd_run(args: argparse.Namespace) -> int:
         raise UsageError(f"--agent {args.agent!r}: the only agent is 'dqn'")
     kw: dict[str, Any] = dict(
         env=args.env, rule=args.rule, novelty=args.novelty, kappa=args.kappa, clip=args.clip,
-        steps=args.steps, seed=args.seed, double=not args.no_double,
+        vmi_terminal=args.vmi_terminal, steps=args.steps, seed=args.seed,
+        double=not args.no_double,
     )  # fmt: skip
     for name in ("gamma", "learning_starts", "batch_size", "buffer_size"):
         value = getattr(args, name)
@@ -164,6 +165,9 @@ def register(sub: Any) -> None:
     r.add_argument("--steps", type=_positive_int, default=10_000, help="environment steps")
     r.add_argument("--seed", type=_nonneg_int, default=0, help="seed >= 0")
     r.add_argument("--clip", action="store_true", help="clip targets at V_MAX")
+    r.add_argument("--vmi-terminal", choices=["eq-6.3", "no-optimism"], default="eq-6.3",
+                   help="rule vmi at terminal transitions: r + gamma w V_MAX (Eq. 6.3 with the "
+                        "terminal state worth 0, default) or r")  # fmt: skip
     r.add_argument("--no-double", action="store_true", help="plain (not double) DQN targets")
     r.add_argument("--gamma", type=_finite, help="discount in [0, 1) (default 0.99)")
     r.add_argument("--learning-starts", type=_nonneg_int, help="steps before learning")

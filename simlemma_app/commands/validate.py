@@ -28,7 +28,8 @@ experiments (deep.validate; thesis chapters 3, 5, 6):
                   backup of the same rule (the bridge between the two halves)
 
 Each states the thesis's claim, the pass criterion and why it is fair at this scale; the
-verdict ("reproduced at small scale" or "not reproduced at small scale") is computed from the
+verdict ("reproduced at small scale", "not reproduced at small scale", or "inconclusive at
+small scale" when a test's interval straddles its criterion) is computed from the
 records. Output (default results/validate/NAME/PROFILE): records/*.json, summary.json,
 NAME.csv, NAME.png. --backend dask runs on a dask.distributed cluster: --scheduler
 tcp://HOST:8786 (start one with `dask scheduler` and `dask worker tcp://HOST:8786
