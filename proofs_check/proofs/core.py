@@ -38,6 +38,7 @@ from __future__ import annotations
 import hashlib
 import json
 import os
+import re
 import time
 from collections.abc import Callable, Iterable
 from dataclasses import dataclass, field
@@ -117,6 +118,27 @@ def domain(expr: z3.BoolRef, note: str = "") -> Hyp:
 def definition(expr: z3.BoolRef, label: str, note: str = "") -> Hyp:
     """A definition: what a variable stands for (``b = 1/(1-gamma) - ...``)."""
     return Hyp(expr, "definition", label, note)
+
+
+#: A symbol in ``sympy.srepr``'s output, with its assumption keywords.
+_SYMBOL = re.compile(r"Symbol\('((?:[^'\\]|\\.)*)'((?:, \w+=\w+)*)\)")
+
+
+def canonical_srepr(expr: sp.Basic) -> str:
+    """``sympy.srepr(expr)`` with each symbol's assumption keywords in sorted order.
+
+    sympy caches symbols by name and assumptions, and ``srepr`` prints the keywords in the
+    order the *cached* instance was first built with: ``Symbol('H', integer=True,
+    positive=True)`` and ``Symbol('H', positive=True, integer=True)`` are one symbol, printed
+    either way depending on what the process built before. A certificate must not depend on
+    that (a worker of ``--jobs 2`` and the exporting process printed the same step two ways),
+    so the keywords are sorted; the text evaluates to the same expression."""
+
+    def sort_keywords(m: re.Match[str]) -> str:
+        kwargs = sorted(k for k in m.group(2).split(", ") if k)
+        return f"Symbol('{m.group(1)}'" + "".join(f", {k}" for k in kwargs) + ")"
+
+    return _SYMBOL.sub(sort_keywords, sp.srepr(expr))
 
 
 def _comment(text: str) -> str:
@@ -260,6 +282,7 @@ class SympyStep:
 
     def certificate(self, proof: str, claim_ids: Iterable[str] = ()) -> str:
         syms = sorted(self.lhs.free_symbols | self.rhs.free_symbols, key=str)
+        srepr = canonical_srepr
         return "\n".join([
             "# simlemma proof certificate (sympy identity). Re-run with: simlemma check "
             "--verify-proofs",
@@ -268,10 +291,10 @@ class SympyStep:
             "# expected: simplify(lhs.doit() - rhs) == 0"
             + ("" if self.branch is None else f", lhs.doit() taken in its Piecewise branch "
                f"{self.branch}"),
-            f"symbols: {sp.srepr(sp.Tuple(*syms))}",
+            f"symbols: {srepr(sp.Tuple(*syms))}",
             f"branch: {self.branch}",
-            f"lhs: {sp.srepr(self.lhs)}",
-            f"rhs: {sp.srepr(self.rhs)}",
+            f"lhs: {srepr(self.lhs)}",
+            f"rhs: {srepr(self.rhs)}",
         ]) + "\n"
 
     # the z3-step interface used by discharge
