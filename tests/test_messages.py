@@ -120,3 +120,26 @@ def test_a_computation_that_fails_is_one_line_not_a_traceback(exc, capsys, monke
     err = capsys.readouterr().err
     assert err.count("\n") == 1 and "Traceback" not in err
     assert err.startswith("simlemma bounds: failed: ") and str(exc)[:20] in err
+
+
+def test_a_subset_check_leaves_the_full_report_alone(tmp_path, capsys, monkeypatch):
+    # `check --only thm-1,thm-2` once overwrote the committed 96-claim paper/claims.md (and
+    # certificates under paper/proofs) with a two-claim report
+    monkeypatch.chdir(tmp_path)
+    (tmp_path / "paper").mkdir()
+    full = tmp_path / "paper" / "claims.md"
+    full.write_text("the full report\n")
+    assert main(["check", "--only", "eq-2.5", "--no-store"]) == 0
+    out = capsys.readouterr().out
+    assert full.read_text() == "the full report\n"
+    assert not (tmp_path / "paper" / "proofs").exists()
+    assert "paper/claims.md is left as it is" in out
+    # an explicit --report writes the subset's report there, and its certificates beside it
+    assert main(["check", "--only", "eq-2.5", "--no-store", "--report", "sub/claims.md"]) == 0
+    assert "eq-2.5" in (tmp_path / "sub" / "claims.md").read_text()
+    assert full.read_text() == "the full report\n"
+
+
+def test_report_and_no_report_exclude_each_other(capsys):
+    assert main(["check", "--only", "eq-2.5", "--report", "x.md", "--no-report"]) == 2
+    assert "--report and --no-report exclude each other" in capsys.readouterr().err

@@ -13,7 +13,7 @@ from __future__ import annotations
 
 import importlib
 
-__all__ = ["EXPERIMENT_MODULES", "names"]
+__all__ = ["EXPERIMENT_MODULES", "PORTABLE_ENV", "names"]
 
 #: Module of each experiment (imported on first use: they need torch).
 EXPERIMENT_MODULES = {
@@ -22,6 +22,13 @@ EXPERIMENT_MODULES = {
     "doie-coverage": "doie_coverage",
     "fitted-q": "fitted_q",
 }
+
+
+#: The portable CPU-kernel settings: torch's baseline kernels instead of the ones it picks for
+#: the instruction set, and MKL's processor-independent code path. They take effect only in the
+#: environment of a process before torch loads. Record bytes depend on these choices (and so
+#: on the machine); the verdicts must not (``tests/test_validate_portable.py``).
+PORTABLE_ENV = {"ATEN_CPU_CAPABILITY": "default", "MKL_CBWR": "COMPATIBLE"}
 
 
 def names() -> list[str]:

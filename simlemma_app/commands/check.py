@@ -6,6 +6,9 @@ import argparse
 import json
 from pathlib import Path
 
+#: The full report (the committed one); only a run of every claim writes it by default.
+DEFAULT_REPORT = "paper/claims.md"
+
 
 def register(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser(
@@ -54,8 +57,8 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--json", metavar="FILE", help="also write the full results as JSON")
     p.add_argument(
         "--report",
-        default="paper/claims.md",
-        help="where to write the generated report (default paper/claims.md)",
+        help="where to write the generated report (default paper/claims.md; with --only, no "
+        "report unless this is given: a subset never overwrites the full report)",
     )
     p.add_argument("--no-report", action="store_true", help="do not write the report")
     p.add_argument(
@@ -142,15 +145,20 @@ def run(args: argparse.Namespace) -> int:
         store = Path(args.store)
     elif args.profile == "full" and not args.no_store:
         store = default_store(PROFILES["full"])
+    if args.report and args.no_report:
+        raise UsageError("--report and --no-report exclude each other")
+    # A subset (--only) writes a report, and certificates beside it, only where --report says:
+    # the committed full report and its certificates are never rewritten by a partial run.
+    report = args.report or (None if only or args.no_report else DEFAULT_REPORT)
     # Every path is checked before the ledger runs, so a bad one costs nothing.
     if args.json:
         output_file(args.json, "--json")
-    if not args.no_report:
-        output_file(args.report, "--report")
+    if report is not None:
+        output_file(report, "--report")
     proofs_dir = None
-    if args.proofs or (not args.no_report and not args.no_proofs):
+    if args.proofs or (report is not None and not args.no_proofs):
         # beside the report by default: paper/claims.md -> paper/proofs
-        proofs_dir = Path(args.proofs or Path(args.report).parent / "proofs")
+        proofs_dir = Path(args.proofs or Path(report).parent / "proofs")
         output_dir(proofs_dir, "--proofs")
     if store is not None:
         output_dir(store, "--store")
@@ -191,8 +199,11 @@ def run(args: argparse.Namespace) -> int:
     print(summary_line(res))
     if coverage_line(res):
         print(coverage_line(res))
-    if not args.no_report:
-        print(f"wrote {write_claims_md(res, args.report)}")
+    if report is not None:
+        print(f"wrote {write_claims_md(res, report)}")
+    elif only and not args.no_report:
+        print(f"--only checked {len(only)} of {len(REGISTRY)} claims: {DEFAULT_REPORT} is left "
+              "as it is (--report FILE writes this subset's report)")
     if proofs_dir is not None:
         from proofs_check.proofs.export import export
 

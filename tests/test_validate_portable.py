@@ -1,0 +1,41 @@
+"""The quick profile's verdicts do not depend on the CPU kernels torch and MKL pick.
+
+Record *bytes* are per machine: torch chooses vectorised CPU kernels by the instruction set
+(``ATEN_CPU_CAPABILITY``) and MKL its code path by the processor (``MKL_CBWR``), and a
+trajectory amplifies their last-bit differences. Each experiment's quick profile runs twice,
+natively and with the portable settings (``ATEN_CPU_CAPABILITY=default``,
+``MKL_CBWR=COMPATIBLE``, set before torch loads): its records differ, and its verdicts must
+be the same (issue "Verdicts with statistical power", item 4)."""
+
+from __future__ import annotations
+
+import json
+import os
+import subprocess
+import sys
+
+import pytest
+
+pytest.importorskip("torch")
+
+from deep.validate import PORTABLE_ENV, names  # noqa: E402
+
+
+def _verdicts(name: str, out, portable: bool) -> list[str]:
+    env = {k: v for k, v in os.environ.items() if k not in PORTABLE_ENV}  # native: unset
+    if portable:
+        env.update(PORTABLE_ENV)
+    argv = [sys.executable, "-m", "simlemma_app", "validate", name, "--out", str(out),
+            "--no-figure", "--no-progress", "--jobs", "2"]  # fmt: skip
+    subprocess.run(argv, check=True, capture_output=True, env=env)
+    summary = json.loads((out / "summary.json").read_text())
+    return [v["verdict"] for v in summary["verdicts"]]
+
+
+@pytest.mark.parametrize("name", names())
+def test_verdicts_are_the_same_under_native_and_portable_kernels(name, tmp_path):
+    native = _verdicts(name, tmp_path / "native", portable=False)
+    portable = _verdicts(name, tmp_path / "portable", portable=True)
+    assert native == portable and native
+    records = sorted((tmp_path / "native" / "records").glob("*.json"))
+    assert records and len(records) == len(list((tmp_path / "portable" / "records").glob("*")))
