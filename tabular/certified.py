@@ -512,9 +512,8 @@ def _bounded_loop(
     pi_cost = PI_EVALUATIONS * (S * S + S**3 / (3.0 * LU_SPEEDUP) + S * S * A)
     half_prev = math.inf  # certified distance of v from V* as a bracket centre
     used_sweeps = False
-    watch = ResolutionWatch(tol, g * (1.0 + PROB_ATOL), S, f"solve(method={requested!r})",
-                            "backups")  # fmt: skip
-    modulus = g * (1.0 + PROB_ATOL)
+    modulus = g * (1.0 + PROB_ATOL)  # the contraction of T (rows sum to 1 within PROB_ATOL)
+    watch = ResolutionWatch(tol, modulus, S, f"solve(method={requested!r})", "backups")
     for k in range(max_iter + 1):
         tv = q.max(axis=-1)
         # d = T v - v once per step: its extremes give the residual, the residual certificate

@@ -7,29 +7,17 @@ replace); integer results (policies) agree exactly.
 
 from __future__ import annotations
 
-import importlib.util
-from pathlib import Path
-
 import numpy as np
 import pytest
-
-DATA = Path(__file__).parent / "data"
-
-
-def _load_maker():
-    spec = importlib.util.spec_from_file_location("make_regression", DATA / "make_regression.py")
-    mod = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(mod)
-    return mod
+from _regression import assert_unchanged, maker, stored
 
 
 @pytest.fixture(scope="module")
 def now() -> dict[str, np.ndarray]:
-    return _load_maker().cases()
+    return maker("make_regression").cases()
 
 
-with np.load(DATA / "regression_public.npz") as _f:
-    STORED = {k: _f[k] for k in _f.files}
+STORED = stored("regression_public.npz")
 
 
 def test_same_cases(now):
@@ -38,10 +26,4 @@ def test_same_cases(now):
 
 @pytest.mark.parametrize("name", sorted(STORED))
 def test_public_result_unchanged(now, name):
-    old, new = STORED[name], now[name]
-    assert new.shape == old.shape
-    if np.issubdtype(old.dtype, np.integer):
-        np.testing.assert_array_equal(new, old)
-    else:
-        scale = max(1.0, float(np.max(np.abs(old), initial=0.0)))
-        np.testing.assert_allclose(new, old, rtol=1e-11, atol=1e-11 * scale)
+    assert_unchanged(STORED[name], now[name], rtol=1e-11)

@@ -8,27 +8,17 @@ the work counts and the route agree exactly.
 
 from __future__ import annotations
 
-import importlib.util
-from pathlib import Path
-
 import numpy as np
 import pytest
-
-DATA = Path(__file__).parent / "data"
+from _regression import assert_unchanged, maker, stored
 
 
 @pytest.fixture(scope="module")
 def now() -> dict[str, np.ndarray]:
-    spec = importlib.util.spec_from_file_location(
-        "make_regression_solve", DATA / "make_regression_solve.py"
-    )
-    mod = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(mod)
-    return mod.cases()
+    return maker("make_regression_solve").cases()
 
 
-with np.load(DATA / "regression_solve.npz") as _f:
-    STORED = {k: _f[k] for k in _f.files}
+STORED = stored("regression_solve.npz")
 
 
 def test_same_cases(now):
@@ -37,10 +27,4 @@ def test_same_cases(now):
 
 @pytest.mark.parametrize("name", sorted(STORED))
 def test_solve_result_unchanged(now, name):
-    old, new = STORED[name], now[name]
-    assert new.shape == old.shape
-    if np.issubdtype(old.dtype, np.integer):
-        np.testing.assert_array_equal(new, old)
-    else:
-        scale = max(1.0, float(np.max(np.abs(old), initial=0.0)))
-        np.testing.assert_allclose(new, old, rtol=1e-12, atol=1e-12 * scale)
+    assert_unchanged(STORED[name], now[name], rtol=1e-12)

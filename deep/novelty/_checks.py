@@ -9,12 +9,12 @@ import torch
 from tabular._validation import check_scalar_int
 
 #: Floating dtypes whose CPU tensors numpy can view without a copy.
-_NUMPY_FLOATS = (torch.float16, torch.float32, torch.float64)
+NUMPY_FLOATS = (torch.float16, torch.float32, torch.float64)
 #: Signed integer dtypes and the unsigned numpy dtype of the same width (the range check).
 _SIGNED = {torch.int64: np.uint64, torch.int32: np.uint32, torch.int16: np.uint16,
            torch.int8: np.uint8, torch.uint8: np.uint8}  # fmt: skip
 
-__all__ = ["check_obs_shape", "check_obs", "check_actions"]
+__all__ = ["NUMPY_FLOATS", "check_obs_shape", "check_obs", "check_actions"]
 
 
 def check_obs_shape(obs_shape: object) -> tuple[int, ...]:
@@ -43,7 +43,7 @@ def check_obs(obs: object, obs_shape: tuple[int, ...], name: str = "obs") -> tor
         raise ValueError(
             f"{name} must have shape (B, {', '.join(map(str, obs_shape))}), got {tuple(obs.shape)}"
         )
-    if obs.dtype in _NUMPY_FLOATS and obs.device.type == "cpu":
+    if obs.dtype in NUMPY_FLOATS and obs.device.type == "cpu":
         a = (obs.detach() if obs.requires_grad else obs).numpy()
         if obs.dtype == torch.float64:
             ok = bool(np.isfinite(a).all())

@@ -26,12 +26,12 @@ import torch
 
 from tabular._validation import as_float_array, check_range
 
+from ._checks import NUMPY_FLOATS
+
 __all__ = ["ACTION_ENCODINGS", "action_dim", "host_rows", "features", "check_encoding",
            "check_bounds"]  # fmt: skip
 
 ACTION_ENCODINGS = ("index", "onehot")
-#: Floating dtypes numpy can view without a copy.
-_HOST_FLOATS = (torch.float16, torch.float32, torch.float64)
 
 
 def action_dim(n_actions: int, encoding: str) -> int:
@@ -44,7 +44,7 @@ def host_rows(obs: torch.Tensor) -> np.ndarray:
     a CPU float16, float32 or float64 tensor, else a float64 copy (bfloat16, which numpy lacks,
     and other devices)."""
     x = obs.detach()
-    if x.dtype not in _HOST_FLOATS or x.device.type != "cpu":
+    if x.dtype not in NUMPY_FLOATS or x.device.type != "cpu":
         x = x.to(device="cpu", dtype=torch.float64)
     return x.numpy().reshape(x.shape[0], math.prod(x.shape[1:]))  # B = 0 too
 

@@ -301,7 +301,7 @@ class Knownness(NoveltyModule):
             raise ValueError(f"A must have shape ({self.dim},) and be 1 on the action features, "
                              f"got {scale.tolist()}")  # fmt: skip
         self._pts, self._n = pts.copy(), pts.shape[0]
-        self.A = np.asarray(state["A"], dtype=np.float64).copy()
+        self.A = scale.copy()
         self._lo = np.asarray(state["lo"], dtype=np.float64).copy()
         self._hi = np.asarray(state["hi"], dtype=np.float64).copy()
         self.n_observed = int(state["n_observed"])
