@@ -476,11 +476,15 @@ def report_markdown(
 _MEASURED_INTRO = (
     "The experimental statements of chapters 3, 5 and 6, measured by the validation runs of "
     "`simlemma validate` (the DQN and novelty modules of the deep layer, on CPU, in minutes). "
-    "Each states the thesis's claim and a pass criterion fixed before running; its status is "
-    "computed from the records, whichever way they point: \"reproduced at small scale\", "
-    "\"not reproduced at small scale\", or \"inconclusive at small scale\" when the interval "
-    "of a pre-registered test straddles its criterion. A non-reproduction at this scale is a "
-    "result, not a refutation of the thesis's GPU-scale experiments."
+    "Each is a pre-registered test fixed before running: an effect size, its 95% interval "
+    "from a stratified bootstrap over seeds, and a criterion; a bound is decided by its worst "
+    "case over every run. Its status is computed from the records, whichever way they point: "
+    "\"reproduced at small scale\", \"not reproduced at small scale\", or \"inconclusive at "
+    "small scale\" when the interval straddles the criterion. The records are the committed "
+    "full profile's (10 seeds per configuration) when they were produced by the current code, "
+    "else a one-seed quick run's, whose tested claims can only be inconclusive. A "
+    "non-reproduction at this scale is a result, not a refutation of the thesis's GPU-scale "
+    "experiments."
 )
 
 

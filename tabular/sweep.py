@@ -39,7 +39,7 @@ from ._options import check_callable, check_path, show
 __all__ = [
     "BACKENDS", "SweepOutcome", "atomic_target", "canonical_json", "ignore_interrupts",
     "shield_worker_starts", "dask_client",
-    "make_dirs",
+    "load_record", "make_dirs",
     "remove_empty", "run_sweep", "write_atomic"]
 
 BACKENDS = ("loky", "dask")
@@ -135,6 +135,14 @@ def _load(path: Path, config: dict[str, Any], config_key: str) -> dict[str, Any]
             "another output directory or delete it"
         )
     return record
+
+
+def load_record(path: str | os.PathLike[str], config: dict[str, Any],
+                config_key: str = "config") -> dict[str, Any] | None:  # fmt: skip
+    """The stored record at ``path`` of the run of ``config`` (what :func:`run_sweep` would
+    load instead of running it), ``None`` when there is none; ``ValueError`` when the file is
+    not a record or holds another configuration. Reads only."""
+    return _load(Path(path), config, config_key)
 
 
 def ignore_interrupts() -> None:

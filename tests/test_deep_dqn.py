@@ -108,6 +108,22 @@ def test_vmi_at_a_terminal_transition_is_the_tabular_backup_into_a_zero_absorbin
     np.testing.assert_allclose(float(y[0]), r + gamma * w * v_max, rtol=1e-12)
 
 
+def test_clipping_makes_the_two_vmi_terminal_variants_one_on_a_goal_task():
+    """On a goal task whose only reward is the terminal one, V_MAX = R_MAX = r at the goal:
+    Eq. 6.3's terminal target r + gamma w V_MAX exceeds V_MAX for every w > 0, so clipping at
+    V_MAX (footnote 3) cuts it back to r, the no-optimism target. Measuring the variants
+    apart therefore needs clipping off, or a task whose terminal reward is below V_MAX (a
+    pilot on the visual gridworld with clipping on gave the same runs for both)."""
+    r = torch.tensor([1.0, 1.0], dtype=torch.float64)
+    term = torch.ones(2, dtype=torch.float64)
+    qt = torch.zeros(2, 2, dtype=torch.float64)
+    kw = dict(bonus=torch.tensor([0.1, 1.0], dtype=torch.float64), scale=0.5, v_max=1.0)
+    eq63 = targets.target("vmi", r, term, qt, 0.9, clip=True, **kw)
+    none = targets.target("vmi", r, term, qt, 0.9, clip=True, vmi_terminal="no-optimism", **kw)
+    assert torch.equal(eq63, none) and torch.equal(eq63, r)
+    assert torch.all(targets.target("vmi", r, term, qt, 0.9, **kw) > r)  # unclipped: apart
+
+
 def test_an_unknown_vmi_terminal_variant_is_refused_by_name():
     r, term, qt, _, b, _ = _batch(0)
     with pytest.raises(ValueError, match=r"^vmi_terminal must be one of .*got 'zero'"):

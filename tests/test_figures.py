@@ -51,7 +51,7 @@ def _pairs(ax):
 
 #: The figures of the validation experiments (their data come from stored records).
 VALIDATION = ["validate-cfn-counts", "validate-vmi-vs-bbe", "validate-doie-coverage",
-              "validate-fitted-q"]  # fmt: skip
+              "validate-fitted-q", "validate-deep-sea"]  # fmt: skip
 
 
 def test_registry_names_every_figure():

@@ -23,12 +23,16 @@ ROOT = Path(__file__).resolve().parents[1]
 
 def test_the_fingerprint_covers_what_the_experiment_imports_and_nothing_else():
     files = runner.code_files("fitted-q")
-    for f in ("deep/validate/fitted_q.py", "deep/validate/base.py", "deep/targets.py",
+    for f in ("deep/validate/fitted_q.py", "deep/targets.py",
               "deep/dqn.py", "deep/nets.py", "deep/novelty/exact_counts.py",
               "tabular/rules.py", "tabular/backups.py", "deep/__init__.py",
               "deep/novelty/__init__.py"):  # fmt: skip
         assert f in files, f
-    for f in ("deep/validate/cfn_counts.py", "deep/validate/runner.py"):
+    # another experiment, and the modules no record depends on (the registry, the verdict
+    # words, the statistics of the summaries, the runner): adding an experiment or changing
+    # how an interval is computed leaves stored records valid
+    for f in ("deep/validate/cfn_counts.py", "deep/validate/runner.py",
+              "deep/validate/__init__.py", "deep/validate/base.py", "deep/validate/stats.py"):
         assert f not in files, f
     assert all(f.startswith(("deep/", "tabular/")) for f in files)
     assert files == sorted(files)
@@ -151,3 +155,32 @@ def test_full_records_of_the_current_code_are_read(tmp_path, monkeypatch):
     ev = _measured.measured_evidence("fitted-q", PROFILES["full"], lambda v: True)
     assert seen == [("fitted-q", "full")] and ev.details["reproduced"] is True
     assert "stale" not in ev.details
+
+
+def test_the_stored_summary_reads_a_complete_fresh_sweep_and_writes_nothing(fake, tmp_path):
+    calls, code = fake
+    out = tmp_path / "full"
+    made = runner.validate("fitted-q", "full", out=out)
+    files = {p: p.read_bytes() for p in out.rglob("*") if p.is_file()}
+    assert runner.stored_summary("fitted-q", "full", out=out) == made.summary
+    assert {p: p.read_bytes() for p in out.rglob("*") if p.is_file()} == files
+    assert calls == ["r0", "r1"]  # nothing trained again
+    code["fp"] = "b" * 16  # other code: not the measurement of record
+    assert runner.stored_summary("fitted-q", "full", out=out) is None
+    code["fp"] = "a" * 16
+    (out / "records" / "r1.json").unlink()  # an unfinished sweep
+    assert runner.stored_summary("fitted-q", "full", out=out) is None
+    assert runner.stored_summary("fitted-q", "full", out=tmp_path / "none") is None
+
+
+def test_a_quick_measured_claim_reads_the_fresh_full_profile(fake, tmp_path, monkeypatch):
+    """Under the quick profile the committed full records, when complete and of the current
+    code, are the measurement of record; without them the quick profile is trained."""
+    calls, _ = fake
+    monkeypatch.setenv("SIMLEMMA_RESULTS", str(tmp_path))
+    runner.validate("fitted-q", "full", out=runner.default_out("fitted-q", "full"))
+    assert _measured._summary("fitted-q", "quick")["profile"] == "full"
+    assert calls == ["r0", "r1"] and not runner.default_out("fitted-q", "quick").exists()
+    shutil.rmtree(runner.default_out("fitted-q", "full"))
+    assert _measured._summary("fitted-q", "quick")["profile"] == "quick"
+    assert len(list((runner.default_out("fitted-q", "quick") / "records").glob("*.json"))) == 2

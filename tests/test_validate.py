@@ -24,7 +24,7 @@ def tiny(monkeypatch):
 
 
 def test_every_experiment_is_registered_with_its_claim():
-    assert names() == ["cfn-counts", "vmi-vs-bbe", "doie-coverage", "fitted-q"]
+    assert names() == ["cfn-counts", "vmi-vs-bbe", "doie-coverage", "fitted-q", "deep-sea"]
     for name in names():
         exp = base.get(name)
         assert exp.claim and exp.criterion and exp.fairness
@@ -38,34 +38,82 @@ def test_the_kappa_sweep_spans_at_least_two_decades():
         assert max(k) / min(k) >= 100
 
 
-def _record(novelty, rule, clip, kappa, ret, max_q):
+def _record(novelty, rule, clip, kappa, ret, max_q, seed=0):
     return {"config": {"novelty": novelty, "rule": rule, "clip": clip, "kappa": kappa,
-                       "seed": 0}, "mean_return": ret, "max_q_over_v_max": max_q,
+                       "seed": seed}, "mean_return": ret, "max_q_over_v_max": max_q,
             "episode_returns": [ret], "bonus_mean": 0.1}  # fmt: skip
 
 
-def _synthetic(vmi_collapse_at: float) -> list[dict]:
-    """BBE collapses above kappa 1; VMI above ``vmi_collapse_at``."""
+def _synthetic(vmi_collapse_at: float, seeds: int = 4, gap: float = 0.0,
+               noisy: bool = False) -> list[dict]:
+    """BBE collapses above kappa 1, VMI above ``vmi_collapse_at``; returns 10 (learned) or 1
+    (collapsed), seeds a little apart; VMI ``gap`` above BBE at every kappa <= 1; ``noisy``:
+    half of VMI's seeds already collapse at ``vmi_collapse_at``."""
     recs = []
+    grid = (0.1, 1.0, 10.0, 100.0)
     for nov in vmi_vs_bbe.NOVELTY:
         for clip in (False, True):
-            for k in (0.1, 1.0, 10.0, 100.0):
-                recs.append(_record(nov, "bbe", clip, k, 1.0 if k <= 1 else 0.1, 2.0 * k))
-                recs.append(_record(nov, "vmi", clip, k, 1.0 if k <= vmi_collapse_at else 0.1,
-                                    0.9))  # fmt: skip
+            for k in grid:
+                for s in range(seeds):
+                    jitter = 0.1 * s
+                    recs.append(_record(nov, "bbe", clip, k, (10.0 if k <= 1 else 1.0) + jitter,
+                                        2.0 * k, seed=s))  # fmt: skip
+                    vmi = 10.0 if k <= vmi_collapse_at else 1.0
+                    if noisy and k == vmi_collapse_at and s % 2:
+                        vmi = 1.0
+                    recs.append(_record(nov, "vmi", clip, k,
+                                        vmi + jitter + (gap if k <= 1 else 0.0), 0.9,
+                                        seed=s))  # fmt: skip
     return recs
 
 
+def _by_claim(verdicts, needle):
+    out = [v for v in verdicts if needle in v["claim"]]
+    assert out
+    return out
+
+
 def test_verdicts_are_computed_from_the_records_either_way():
-    good = vmi_vs_bbe.summarize(_synthetic(10.0), "quick")["verdicts"]
-    bad = vmi_vs_bbe.summarize(_synthetic(1.0), "quick")["verdicts"]
-    robust = [v for v in good if "10x" in v["claim"]]
-    assert robust and all(v["verdict"] == base.REPRODUCED for v in robust)
+    good = vmi_vs_bbe.summarize(_synthetic(10.0), "full")["verdicts"]
+    bad = vmi_vs_bbe.summarize(_synthetic(1.0, gap=6.0), "full")["verdicts"]
+    robust = _by_claim(good, "10x")
+    assert all(v["verdict"] == base.REPRODUCED for v in robust)
     assert robust[0]["numbers"]["ratio"] == 10.0
-    robust_bad = [v for v in bad if "10x" in v["claim"]]
-    assert all(v["verdict"] == base.NOT_REPRODUCED for v in robust_bad)
-    bounded = [v for v in good if "at most V_MAX" in v["claim"]]
-    assert bounded and all(v["passed"] for v in bounded)
+    assert robust[0]["numbers"]["interval"]["low"] == pytest.approx(1.0)
+    assert all(v["verdict"] == base.NOT_REPRODUCED for v in _by_claim(bad, "10x"))
+    # tracking: equal returns at kappa <= 1 track; a gap of 6 (> 0.25 x 19) does not
+    assert all(v["verdict"] == base.REPRODUCED for v in _by_claim(good, "track"))
+    track_bad = _by_claim(bad, "track")
+    assert all(v["verdict"] == base.NOT_REPRODUCED for v in track_bad)
+    assert track_bad[0]["numbers"]["mean_difference"]["0.1"] == pytest.approx(6.0)
+    assert all(v["passed"] for v in _by_claim(good, "at most V_MAX"))
+    over = [dict(r, max_q_over_v_max=1.2) if r["config"]["rule"] == "vmi" and
+            r["config"]["seed"] == 3 else r for r in _synthetic(10.0)]  # fmt: skip
+    assert not any(v["passed"] for v in _by_claim(
+        vmi_vs_bbe.summarize(over, "full")["verdicts"], "at most V_MAX"))
+
+
+def test_seeds_that_disagree_at_the_collapse_edge_are_inconclusive():
+    """Half of VMI's seeds collapse at kappa 10, where its mean is then near half its best:
+    resamples put kappa_half(VMI) at 1 or at 10, so the interval of the log-ratio straddles
+    1."""
+    out = vmi_vs_bbe.summarize(_synthetic(10.0, seeds=6, noisy=True), "full")["verdicts"]
+    robust = _by_claim(out, "10x")
+    assert all(v["verdict"] == base.INCONCLUSIVE for v in robust)
+    assert robust[0]["numbers"]["interval"]["low"] < 1.0 <= robust[0]["numbers"]["interval"][
+        "high"]
+
+
+def test_one_seed_is_inconclusive_with_its_point_verdict():
+    out = vmi_vs_bbe.summarize(_synthetic(10.0, seeds=1), "full")["verdicts"]
+    tested = _by_claim(out, "10x") + _by_claim(out, "track")
+    assert all(v["verdict"] == base.INCONCLUSIVE for v in tested)
+    assert all(v["numbers"]["point_verdict"] == base.REPRODUCED for v in tested)
+
+
+def test_the_tracking_scale_is_the_optimal_return_of_the_lock():
+    """``n - 1`` steps to the lock's end, then 1 per step: 4n - (n - 1) = 3n + 1."""
+    assert [vmi_vs_bbe.optimal_return(n, 4 * n) for n in (4, 5, 6)] == [13.0, 16.0, 19.0]
 
 
 def test_kappa_half_is_the_largest_scale_keeping_half_the_best():

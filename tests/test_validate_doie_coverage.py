@@ -13,7 +13,7 @@ torch = pytest.importorskip("torch")
 
 from deep.envs import ENVIRONMENTS, PointMaze  # noqa: E402
 from deep.validate import doie_coverage as dc  # noqa: E402
-from deep.validate.base import NOT_REPRODUCED, REPRODUCED  # noqa: E402
+from deep.validate.base import INCONCLUSIVE, NOT_REPRODUCED, REPRODUCED  # noqa: E402
 from tabular.sweep import canonical_json  # noqa: E402
 
 
@@ -126,32 +126,117 @@ def _record(method: str, eps: float | None, seed: int, cov: float, cover: int | 
     }  # fmt: skip
 
 
-def _records(doie_cov: float, eps_cov: list[float], sizes: list[int]) -> list[dict]:
+def _records(doie_cov: float, eps_cov: list[float], sizes: list[int], *, seeds: int = 3,
+             spread: float = 0.01, base_cov: tuple[float, float] = (0.4, 0.45),
+             size_spread: float = 0.05) -> list[dict]:
+    """Synthetic records, ``seeds`` per arm: coverage ``cov + spread * (seed - middle)`` and
+    cover sizes ``size * (1 + size_spread * (seed - middle))``, so the seeds disagree by a
+    chosen amount."""
     out = []
-    for seed in range(2):
-        out.append(_record("egreedy", None, seed, 0.4, None))
-        out.append(_record("bbe", None, seed, 0.45, None))
+    for seed in range(seeds):
+        d = seed - (seeds - 1) / 2
+        out.append(_record("egreedy", None, seed, base_cov[0] + spread * d, None))
+        out.append(_record("bbe", None, seed, base_cov[1] + spread * d, None))
         for e, c, s in zip(dc.EPS_GRID, eps_cov, sizes, strict=True):
-            out.append(_record("doie", e, seed, doie_cov if e == dc.DOIE_EPS else c, s))
+            cov = (doie_cov if e == dc.DOIE_EPS else c) + spread * d
+            out.append(_record("doie", e, seed, cov, round(s * (1 + size_spread * d))))
     return out
 
 
-def test_summarize_passes_on_records_that_show_the_claims():
-    recs = _records(0.8, [0.8, 0.7, 0.6, 0.5, 0.4], [5000, 2000, 500, 50, 10])
-    s = dc.summarize(recs, "quick")
-    assert [v["verdict"] for v in s["verdicts"]] == [REPRODUCED] * 3
-    v1 = s["verdicts"][0]["numbers"]
+GOOD = (0.8, [0.8, 0.7, 0.6, 0.5, 0.4], [5000, 2000, 500, 50, 10])
+BAD = (0.42, [0.42, 0.5, 0.6, 0.7, 0.8], [5000, 2000, 2000, 1000, 1000])
+
+
+def _verdicts(summary: dict) -> list[str]:
+    return [v["verdict"] for v in summary["verdicts"]]
+
+
+def test_summarize_reproduces_on_records_that_show_the_claims():
+    recs = _records(*GOOD)
+    s = dc.summarize(recs, "full")
+    assert _verdicts(s) == [REPRODUCED] * 3
+    v1, v2a, v2b = (v["numbers"] for v in s["verdicts"])
     assert v1["episodes"] == 10 and v1["coverage"]["doie"] == pytest.approx(0.8)
-    assert s["verdicts"][1]["numbers"]["speedup_cover_ratio"][-1] == pytest.approx(500.0)
+    assert v1["coverage_per_seed"]["bbe"] == pytest.approx([0.44, 0.45, 0.46])
+    assert v1["interval"]["estimate"] == pytest.approx(0.35)
+    assert 0 < v1["interval"]["low"] <= 0.35 <= v1["interval"]["high"]
+    assert v2a["speedup_cover_ratio"][-1] == pytest.approx(500.0)
+    assert v2a["interval"]["low"] >= dc.SPEEDUP_FACTOR
+    assert v2b["interval"]["estimate"] == pytest.approx(0.4)
+    assert v2b["coverage_per_seed"]["eps_max"] == pytest.approx([0.39, 0.4, 0.41])
+    assert all(v["numbers"]["point_verdict"] == REPRODUCED for v in s["verdicts"])
     rows = dc.rows(recs)
     assert len(rows) == len(recs) and rows[0]["episode"] == 10
 
 
-def test_summarize_fails_on_records_that_do_not():
-    recs = _records(0.42, [0.42, 0.5, 0.6, 0.7, 0.8], [5000, 2000, 2000, 50, 10])
-    s = dc.summarize(recs, "quick")
-    assert [v["verdict"] for v in s["verdicts"]] == [NOT_REPRODUCED] * 3
+def test_summarize_does_not_reproduce_on_records_that_contradict():
+    s = dc.summarize(_records(*BAD), "full")
+    assert _verdicts(s) == [NOT_REPRODUCED] * 3
     assert s["verdicts"][0]["numbers"]["coverage"]["bbe"] == pytest.approx(0.45)
+    assert s["verdicts"][1]["numbers"]["interval"]["high"] < dc.SPEEDUP_FACTOR
+
+
+def test_summarize_is_inconclusive_when_seeds_disagree():
+    """Means on the claim's side, but seeds spread so widely that every interval straddles
+    the criterion."""
+    recs = _records(0.5, [0.5, 0.5, 0.5, 0.5, 0.46], [5000, 2000, 500, 50, 450], seeds=4,
+                    spread=0.2, base_cov=(0.45, 0.46), size_spread=0.6)  # fmt: skip
+    s = dc.summarize(recs, "full")
+    assert _verdicts(s) == [INCONCLUSIVE] * 3
+    for v in s["verdicts"]:
+        assert v["numbers"]["point_verdict"] == REPRODUCED
+        iv = v["numbers"]["interval"]
+        assert iv["low"] < iv["estimate"] < iv["high"]
+
+
+def test_one_seed_gives_inconclusive_verdicts_with_point_verdicts():
+    for args, point in ((GOOD, REPRODUCED), (BAD, NOT_REPRODUCED)):
+        s = dc.summarize(_records(*args, seeds=1), "quick")
+        assert _verdicts(s) == [INCONCLUSIVE] * 3
+        for v in s["verdicts"]:
+            assert v["numbers"]["point_verdict"] == point
+            assert v["numbers"]["interval"]["low"] is None
+            assert "no interval" in v["numbers"]["why"]
+
+
+def test_criteria_are_pre_registered_with_power_notes():
+    assert dc.EXPERIMENT.default_seeds == {"quick": 1, "full": 10}
+    s = dc.summarize(_records(*GOOD), "full")
+    crits = (dc.CRITERION_COVERAGE, dc.CRITERION_SPEEDUP, dc.CRITERION_FILTER_COST)
+    for v, c in zip(s["verdicts"], crits, strict=True):
+        assert v["criterion"] == c.describe()
+        assert c.seeds == 10 and "10 seeds" in v["criterion"] and "power:" in v["criterion"]
+        assert "3-seed full pilot" in c.power
+    assert (dc.CRITERION_SPEEDUP.threshold, dc.CRITERION_SPEEDUP.direction) == (10.0, ">=")
+    # the power notes' numbers: minimum_detectable_effect of the pilot's spread at 10 seeds
+    assert "0.069" in dc.CRITERION_COVERAGE.power and "0.091" in dc.CRITERION_FILTER_COST.power
+
+
+def test_pilot_spreads_match_the_committed_pilot_records():
+    """The power notes' standard deviations are those of the 3-seed full records, if present."""
+    import json
+    from pathlib import Path
+
+    d = Path(__file__).resolve().parents[1] / "results/validate/doie-coverage/full/records"
+    recs = [json.loads(f.read_text()) for f in sorted(d.glob("*.json"))]
+    if not recs or max(r["config"]["seed"] for r in recs) != 2:
+        pytest.skip("no 3-seed pilot records")
+    k = min(r["config"]["episodes"] for r in recs)
+
+    def arm(m, e, key):
+        return [dc._coverage_at(r, k) if key == "cov" else np.log(dc._at(r, "cover_sizes", k))
+                for r in recs if (r["config"]["method"], r["config"]["eps"]) == (m, e)]
+
+    def pooled(groups):
+        return np.sqrt(np.mean([np.var(g, ddof=1) for g in groups]))
+
+    lo, hi = dc.EPS_GRID[0], dc.EPS_GRID[-1]
+    methods = [arm("egreedy", None, "cov"), arm("bbe", None, "cov"), arm("doie", lo, "cov")]
+    assert pooled(methods) == pytest.approx(dc.PILOT_SD_COVERAGE_METHODS, abs=1e-4)
+    radii = [arm("doie", lo, "cov"), arm("doie", hi, "cov")]
+    assert pooled(radii) == pytest.approx(dc.PILOT_SD_COVERAGE_RADII, abs=1e-4)
+    logs = [arm("doie", lo, "log"), arm("doie", hi, "log")]
+    assert pooled(logs) == pytest.approx(dc.PILOT_SD_LOG_COVER, abs=1e-4)
 
 
 def test_query_seconds_is_a_positive_machine_measurement():
@@ -181,5 +266,13 @@ def test_figure_reads_stored_records(tmp_path):
     np.testing.assert_allclose(data.coverage_mean["doie"][-1], 0.8)
     np.testing.assert_allclose(data.cover_size_mean, [10_000, 1000, 333, 100, 33])
     assert [v["passed"] for v in data.verdicts] == [True, True, True]
+    for name in ("eps_coverage", "cover_size"):
+        mean, low, high = (getattr(data, f"{name}_{x}") for x in ("mean", "low", "high"))
+        assert mean.shape == low.shape == high.shape == data.eps.shape
+        assert np.all(low <= mean + 1e-12) and np.all(mean <= high + 1e-12)
+    for m in data.methods:
+        assert data.coverage_low[m].shape == data.coverage_high[m].shape == data.episodes.shape
     fig = plot_validate_doie_coverage(data)
     assert len(fig.axes) == 3
+    note = fig.axes[0].get_legend().get_title().get_text()
+    assert note == "mean; band: 95% bootstrap interval over 2 seeds"

@@ -155,36 +155,60 @@ def _synthetic(rule, kappa, sup, q_tab_max, q_net_max, env="combolock", seed=0):
     }  # fmt: skip
 
 
+def _seeds3(rule, kappa, sups, q_tab_max, q_net_max):
+    return [_synthetic(rule, kappa, sup, q_tab_max, q_net_max, seed=i)
+            for i, sup in enumerate(sups)]  # fmt: skip
+
+
 def test_summarize_computes_verdicts_from_records():
     records = [
-        _synthetic("plain", 0.0, 0.01, 0.9, 0.9),
-        _synthetic("bbe", 0.1, 0.01, 0.8, 0.8),
-        _synthetic("bbe", 2.0, 0.2, 2.5, 2.3),  # BBE misses the criterion, exceeds V_MAX
-        _synthetic("vmi", 0.1, 0.04, 0.7, 0.7),
-        _synthetic("vmi", 2.0, 0.049, 1.0, 1.01),
-        _synthetic("doie", 0.0, 0.001, 0.99, 0.99),
+        *_seeds3("plain", 0.0, [0.01, 0.012, 0.011], 0.9, 0.9),
+        *_seeds3("bbe", 0.1, [0.01, 0.011, 0.012], 0.8, 0.8),
+        # BBE misses the criterion at kappa 2 in every seed, exceeds V_MAX
+        *_seeds3("bbe", 2.0, [0.2, 0.21, 0.19], 2.5, 2.3),
+        *_seeds3("vmi", 0.1, [0.04, 0.041, 0.039], 0.7, 0.7),
+        # one seed of three far off: the interval of the setting's mean straddles 0.05
+        *_seeds3("vmi", 2.0, [0.01, 0.011, 0.3], 1.0, 1.01),
+        *_seeds3("doie", 0.0, [0.001, 0.002, 0.001], 0.99, 0.99),
     ]
-    out = fq.summarize(records, "quick")
+    out = fq.summarize(records, "full")
     verdicts = dict(zip([*fq.RULE_ORDER, "bound"], out["verdicts"], strict=True))
-    assert [verdicts[r]["passed"] for r in fq.RULE_ORDER] == [True, False, True, True]
-    assert verdicts["bbe"]["verdict"] == base.NOT_REPRODUCED
-    assert verdicts["bbe"]["numbers"]["worst_run"] == "combolock-bbe-2.0-0"
-    assert verdicts["bbe"]["numbers"]["max_sup_over_v_max"] == 0.2
+    assert [verdicts[r]["verdict"] for r in fq.RULE_ORDER] == [
+        base.REPRODUCED, base.NOT_REPRODUCED, base.INCONCLUSIVE, base.REPRODUCED]
+    assert [verdicts[r]["passed"] for r in fq.RULE_ORDER] == [True, False, None, True]
+    bbe = verdicts["bbe"]["numbers"]
+    assert bbe["worst_run"] == "combolock-bbe-2.0-1" and bbe["max_sup_over_v_max"] == 0.21
+    assert bbe["interval"]["estimate"] == pytest.approx(0.2)
+    assert bbe["interval"]["low"] >= 0.19 and bbe["interval"]["high"] <= 0.21
+    assert bbe["mean_sup_over_v_max_by_setting"]["combolock kappa=0.1"] == pytest.approx(0.011)
+    assert "over 10 seeds" in verdicts["plain"]["criterion"]
     assert verdicts["bound"]["passed"] is True
     assert verdicts["bound"]["verdict"] == base.REPRODUCED
     assert verdicts["bound"]["numbers"]["bbe_ceiling_1_plus_kappa_max_bonus_at_largest_kappa"] == 3
     assert out["measured"]["max_q_over_v_max"]["bbe"]["kappa=2"]["tabular"] == 2.5
-    # resolution: VMI at kappa 2 (1.0) is 0.01 from DOIE (0.99), yet its network (1.049) is
-    # nearer its own fixed point; so is VMI at kappa 0.1's (0.74: 0.04 against 0.06)
+    # resolution: VMI at kappa 2 (1.0) is 0.01 from DOIE (0.99), yet its networks are nearer
+    # their own fixed point (1.3: 0.3 against 0.31); so are VMI at kappa 0.1's (0.74: 0.04
+    # against 0.06)
     assert verdicts["vmi"]["numbers"]["min_separation_over_v_max"] == pytest.approx(0.01)
-    assert verdicts["vmi"]["numbers"]["identified"] == "2/2"
-    assert verdicts["plain"]["numbers"]["identified"] == "1/1"
-    # the bound fails when VMI's tabular values exceed V_MAX, or when BBE's never do
-    over = records[:4] + [_synthetic("vmi", 2.0, 0.01, 1.2, 1.2)] + records[5:]
-    assert fq.summarize(over, "quick")["verdicts"][-1]["passed"] is False
-    tame = records[:2] + [_synthetic("bbe", 2.0, 0.01, 0.95, 0.95)] + records[3:]
-    assert fq.summarize(tame, "quick")["verdicts"][-1]["passed"] is False
+    assert verdicts["vmi"]["numbers"]["identified"] == "6/6"
+    assert verdicts["plain"]["numbers"]["identified"] == "3/3"
+    # the bound fails when one run of VMI has tabular values above V_MAX; BBE's values above
+    # V_MAX are arithmetic and no longer part of it
+    over = records[:-4] + [_synthetic("vmi", 2.0, 0.01, 1.2, 1.2, seed=2)] + records[-3:]
+    assert fq.summarize(over, "full")["verdicts"][-1]["passed"] is False
+    tame = [r if r["config"]["kappa"] != 2.0 or r["config"]["rule"] != "bbe" else
+            _synthetic("bbe", 2.0, 0.01, 0.95, 0.95, seed=r["config"]["seed"])
+            for r in records]  # fmt: skip
+    assert fq.summarize(tame, "full")["verdicts"][-1]["passed"] is True
     json.dumps(out)
+
+
+def test_one_seed_gives_inconclusive_convergence_with_a_point_verdict():
+    records = [_synthetic("plain", 0.0, 0.01, 0.9, 0.9), _synthetic("bbe", 2.0, 0.2, 2.5, 2.3)]
+    plain, bbe = fq.summarize(records, "quick")["verdicts"][:2]
+    assert plain["verdict"] == bbe["verdict"] == base.INCONCLUSIVE
+    assert plain["numbers"]["point_verdict"] == base.REPRODUCED
+    assert bbe["numbers"]["point_verdict"] == base.NOT_REPRODUCED
 
 
 def test_rows_and_registration(tiny_records):
@@ -216,4 +240,12 @@ def test_figure_from_stored_records(tmp_path, tiny_records):
     fig = plot_validate_fitted_q(data)
     assert isinstance(fig, Figure)
     left, right = fig.axes[:2]
-    assert len(right.lines) == 4 + 1  # every run's curve and the criterion
+    assert len(right.lines) == 4 + 1  # every setting's mean curve (one seed each), the criterion
+    assert data.setting_seeds == (1, 1, 1, 1) and len(data.settings) == 4
+    for mean, low, high, curve in zip(data.curve_mean, data.curve_low, data.curve_high,
+                                      data.curves, strict=True):  # fmt: skip
+        np.testing.assert_array_equal(mean, curve)  # one seed: the run's curve, no band
+        np.testing.assert_array_equal(low, mean)
+        np.testing.assert_array_equal(high, mean)
+    assert right.get_legend().get_title().get_text() == (
+        "mean per setting; 1 seed: mean only, no band")

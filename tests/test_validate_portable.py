@@ -5,7 +5,8 @@ Record *bytes* are per machine: torch chooses vectorised CPU kernels by the inst
 trajectory amplifies their last-bit differences. Each experiment's quick profile runs twice,
 natively and with the portable settings (``ATEN_CPU_CAPABILITY=default``,
 ``MKL_CBWR=COMPATIBLE``, set before torch loads): its records differ, and its verdicts must
-be the same (issue "Verdicts with statistical power", item 4)."""
+be the same (issue "Verdicts with statistical power", item 4). A claim tested with an
+interval is inconclusive on one seed, so its point verdict is compared as well."""
 
 from __future__ import annotations
 
@@ -21,7 +22,7 @@ pytest.importorskip("torch")
 from deep.validate import PORTABLE_ENV, names  # noqa: E402
 
 
-def _verdicts(name: str, out, portable: bool) -> list[str]:
+def _verdicts(name: str, out, portable: bool) -> list[tuple[str, str | None]]:
     env = {k: v for k, v in os.environ.items() if k not in PORTABLE_ENV}  # native: unset
     if portable:
         env.update(PORTABLE_ENV)
@@ -29,7 +30,9 @@ def _verdicts(name: str, out, portable: bool) -> list[str]:
             "--no-figure", "--no-progress", "--jobs", "2"]  # fmt: skip
     subprocess.run(argv, check=True, capture_output=True, env=env)
     summary = json.loads((out / "summary.json").read_text())
-    return [v["verdict"] for v in summary["verdicts"]]
+    # one seed: a tested claim is inconclusive, so its point verdict (where the estimate
+    # lies) is compared too
+    return [(v["verdict"], v["numbers"].get("point_verdict")) for v in summary["verdicts"]]
 
 
 @pytest.mark.parametrize("name", names())

@@ -67,6 +67,11 @@ def test_the_same_inputs_give_the_same_interval():
     (0.1, 0.5, 0.0, "<", NOT_REPRODUCED),
     (-0.1, 0.5, 0.0, "<", INCONCLUSIVE),
     (0.03, 0.06, 0.1, "<", REPRODUCED),  # a magnitude claim: "almost no bonus"
+    (1.0, 1.5, 1.0, ">=", REPRODUCED),  # a ratio on a grid: the threshold itself holds
+    (0.5, 1.0, 1.0, ">=", INCONCLUSIVE),
+    (0.5, 0.9, 1.0, ">=", NOT_REPRODUCED),
+    (0.5, 1.0, 1.0, "<=", REPRODUCED),
+    (1.0, 1.5, 1.0, "<=", INCONCLUSIVE),
 ])  # fmt: skip
 def test_three_way_follows_the_interval(low, high, threshold, direction, verdict):
     assert three_way(Interval(0.5 * (low + high), low, high, 0.95), threshold,
@@ -96,6 +101,17 @@ def test_a_criterion_states_itself_and_decides():
     assert better["verdict"] == REPRODUCED and better["interval"]["low"] > 0
 
 
+def test_one_seed_gives_no_interval_and_an_inconclusive_verdict():
+    """A one-seed profile (quick) cannot say how far its estimate would move: the verdict is
+    inconclusive whatever the estimate, and the point verdict says where the estimate lies."""
+    c = Criterion("mean return of VMI minus BBE", 0.0, ">", 10, "the interval lies at or below 0")
+    res = c.evaluate([np.array([3.0]), np.array([1.0])], lambda a, b: a.mean() - b.mean())
+    assert res["verdict"] == INCONCLUSIVE and res["point_verdict"] == REPRODUCED
+    assert res["interval"]["estimate"] == 2.0 and res["interval"]["low"] is None
+    res = c.evaluate([np.array([0.0]), np.array([1.0])], lambda a, b: a.mean() - b.mean())
+    assert res["verdict"] == INCONCLUSIVE and res["point_verdict"] == NOT_REPRODUCED
+
+
 @pytest.mark.parametrize("call, exc, needle", [
     (lambda: stratified_bootstrap([np.ones(1)], np.mean), ValueError, r"strata\[0\]"),
     (lambda: stratified_bootstrap(np.ones((2, 3)), np.mean), TypeError, "strata"),
@@ -104,10 +120,11 @@ def test_a_criterion_states_itself_and_decides():
      "confidence"),
     (lambda: stratified_bootstrap([np.ones(3)], np.mean, n_resamples=10), ValueError,
      "n_resamples"),
-    (lambda: three_way(Interval(0, 0, 0, 0.95), 0.0, ">="), ValueError, "direction"),
+    (lambda: three_way(Interval(0, 0, 0, 0.95), 0.0, "=>"), ValueError, "direction"),
     (lambda: minimum_detectable_effect(1.0, 1), ValueError, "n = 1"),
     (lambda: iqm([]), ValueError, "empty"),
     (lambda: Criterion("x", 0.0, ">", 1, "-"), ValueError, "seeds"),
+    (lambda: Criterion("x", float("nan"), ">", 10, "-"), ValueError, "threshold"),
 ])  # fmt: skip
 def test_bad_input_is_refused_by_name(call, exc, needle):
     with pytest.raises(exc, match=needle):

@@ -6,14 +6,15 @@ record per configuration and seed, resumable, the same records locally and on a 
 then its summary (every measured quantity and its verdict) and a CSV.
 
 Experiments: ``cfn-counts`` (:mod:`.cfn_counts`), ``vmi-vs-bbe`` (:mod:`.vmi_vs_bbe`),
-``doie-coverage`` (:mod:`.doie_coverage`), ``fitted-q`` (:mod:`.fitted_q`).
+``doie-coverage`` (:mod:`.doie_coverage`), ``fitted-q`` (:mod:`.fitted_q`), ``deep-sea``
+(:mod:`.deep_sea`: bsuite's DeepSea, needs the ``validate`` extra).
 """
 
 from __future__ import annotations
 
 import importlib
 
-__all__ = ["EXPERIMENT_MODULES", "PORTABLE_ENV", "names"]
+__all__ = ["EXPERIMENT_MODULES", "PORTABLE_ENV", "REQUIRES", "missing", "names"]
 
 #: Module of each experiment (imported on first use: they need torch).
 EXPERIMENT_MODULES = {
@@ -21,6 +22,7 @@ EXPERIMENT_MODULES = {
     "vmi-vs-bbe": "vmi_vs_bbe",
     "doie-coverage": "doie_coverage",
     "fitted-q": "fitted_q",
+    "deep-sea": "deep_sea",
 }
 
 
@@ -29,6 +31,19 @@ EXPERIMENT_MODULES = {
 #: environment of a process before torch loads. Record bytes depend on these choices (and so
 #: on the machine); the verdicts must not (``tests/test_validate_portable.py``).
 PORTABLE_ENV = {"ATEN_CPU_CAPABILITY": "default", "MKL_CBWR": "COMPATIBLE"}
+
+
+#: Optional packages an experiment needs beyond torch, and the extra that installs them.
+REQUIRES = {"deep-sea": (("bsuite",), "validate")}
+
+
+def missing(name: str) -> str | None:
+    """What experiment ``name`` lacks here, as an install hint, or ``None``."""
+    import importlib.util
+
+    mods, extra = REQUIRES.get(name, ((), ""))
+    gone = [m for m in mods if importlib.util.find_spec(m) is None]
+    return f"needs {', '.join(gone)}: pip install -e \".[{extra}]\"" if gone else None
 
 
 def names() -> list[str]:

@@ -76,8 +76,9 @@ class Verdict:
         verdict = result["verdict"]
         if verdict not in _PASSED:
             raise ValueError(f"result['verdict'] = {verdict!r} is not one of {list(VERDICTS)}")
+        extra = {k: result[k] for k in ("point_verdict", "why") if k in result}
         return cls(claim, reference, result["criterion"], _PASSED[verdict],
-                   {**(numbers or {}), "interval": result["interval"]})  # fmt: skip
+                   {**(numbers or {}), "interval": result["interval"], **extra})  # fmt: skip
 
     @property
     def verdict(self) -> str:

@@ -52,15 +52,50 @@ would break the byte-identity of records and summaries, so they are in neither:
 :func:`query_seconds` measures them on this machine on demand (a machine measurement, to check
 the proportionality, never a verdict's input).
 
-**Pass criteria** (chosen from the text before running; numbers in the summary):
+**Pre-registered tests** (fixed before any data: :data:`CRITERION_COVERAGE`,
+:data:`CRITERION_SPEEDUP` and :data:`CRITERION_FILTER_COST`, whose
+:meth:`~deep.validate.stats.Criterion.describe` text lands in ``summary.json``). Each reads the
+runs after ``K`` episodes, gives a point estimate, a 95% stratified-bootstrap interval over
+seeds (:meth:`~deep.validate.stats.Criterion.evaluate`) and one of three verdicts: reproduced
+(the whole interval on the claim's side of the threshold), not reproduced (the whole interval on
+the other side) or inconclusive (it straddles the threshold). The strata are the arms compared,
+each holding its seeds' values. The arms run on the same seed numbers, but a seed only starts a
+run's random streams (network initialisation, maze starts, exploration, replay sampling): the
+methods' (and radii's) trajectories diverge within the first episode, so seed ``i`` of two arms
+shares at most its starting weights, not the trajectory or the coverage it leads to, and the
+seeds are resampled independently within each arm (no pairing). The full profile runs
+:data:`FULL_SEEDS` seeds per configuration; the quick profile's single seed gives no interval,
+so its verdicts are inconclusive with the point verdict kept.
 
-* (1) the mean over seeds of the coverage after ``K`` episodes is higher for ``doie`` than for
-  ``egreedy`` *and* than for ``bbe`` (Figure 5.3: DOIE covers the maze faster than every
-  baseline);
-* (2a) the mean cover size after ``K`` episodes decreases strictly along :data:`EPS_GRID`
-  (a larger radius keeps fewer points: faster queries); (2b) the mean coverage after ``K``
-  episodes at the largest radius is lower than at the smallest (Figure 5.5: more filtering,
-  less exploration).
+* (1) Figure 5.3, Sec. 5.2.1. Statistic: ``min(mean_doie - mean_egreedy, mean_doie -
+  mean_bbe)`` of the coverage after ``K`` episodes; reproduced if ``> 0`` (DOIE ahead of both
+  baselines). Fails if either baseline covers at least as much of the maze as DOIE.
+* (2a) Figure 5.5, Sec. 5.1.1 and Sec. 5.2.1 ("Effect of approximation"). The old criterion
+  "the cover shrinks as the radius grows" follows from Algorithm 2 (a larger ball admits fewer
+  points) and could not fail. What the thesis claims about the radius is that filtering makes
+  the knownness computation "much faster": statistic ``mean |X_hat(eps_min)| / mean
+  |X_hat(eps_max)|`` (the query-cost ratio, see above) at the largest radius of
+  :data:`EPS_GRID`; reproduced if ``>= 10`` (:data:`SPEEDUP_FACTOR`: "much faster" read as at
+  least an order of magnitude; the thesis prints no number for Fig. 5.5's axis, so the factor
+  is this reading of its text, not of any run). Fails if the unfiltered cover is already small
+  at the scale of ``eps_max`` (an agent whose pairs are few or clustered, so the filter has
+  little to remove) or if the coarse radius makes DOIE range so much more widely that its
+  cover grows back. The pilot's ratio is far above 10 (about 1,800 at ``eps = 0.3``): the test
+  is falsifiable, but at this radius and scale it has little bite, which is stated rather than
+  tuned away (the threshold was not moved towards the data).
+* (2b) Figure 5.5, Sec. 5.2.1. Statistic: ``mean_cov(eps_min) - mean_cov(eps_max)``, the
+  coverage after ``K`` episodes at the smallest radius minus at the largest; reproduced if
+  ``> 0`` (more filtering, less exploration). Fails if the coarse filter explores as much or
+  more.
+
+**Power** (from the 3-seed full-profile pilot, the records committed under
+``results/validate/doie-coverage/full/records``, via
+:func:`~deep.validate.stats.minimum_detectable_effect` at 10 seeds, two-sided 5%, power 0.8):
+the pooled per-seed standard deviation of coverage at ``K`` was 0.055 over the three methods
+and 0.073 over the smallest and largest radius, so the full profile detects a coverage
+difference of about 0.069 for (1) and 0.091 for (2b); the per-seed standard deviation of
+``log`` cover size was 0.071, so for (2a) it detects a speedup about 1.09 times away from the
+factor (10.9 rather than 10).
 
 **Why fair at this scale.** Same maze and coverage grid as the thesis, the thesis's own DOIE
 hyperparameters and radius semantics, one network and optimiser for all methods, the bonus
@@ -75,6 +110,7 @@ from __future__ import annotations
 
 import contextlib
 import dataclasses
+import math
 import threading
 import time
 from collections.abc import Iterator, Sequence
@@ -85,12 +121,18 @@ import numpy as np
 from deep.envs import ENVIRONMENTS, PointMaze
 
 from .base import Experiment, Verdict, register
+from .stats import Criterion, minimum_detectable_effect
 
 __all__ = [
+    "CRITERION_COVERAGE",
+    "CRITERION_FILTER_COST",
+    "CRITERION_SPEEDUP",
     "EPS_GRID",
     "EXPERIMENT",
+    "FULL_SEEDS",
     "METHODS",
     "PROFILE_SETTINGS",
+    "SPEEDUP_FACTOR",
     "TRACED_ENV",
     "TracedPointMaze",
     "configs",
@@ -121,6 +163,74 @@ EPS_FLOOR = 0.05
 TRACED_ENV = "point-maze-traced"
 #: Episodes between two CSV rows of a run.
 ROWS_EVERY = 10
+
+# --------------------------------------------------------------------------------------------
+# The pre-registered tests (fixed before any data; see the module docstring)
+# --------------------------------------------------------------------------------------------
+
+#: Seeds per configuration in the full profile.
+FULL_SEEDS = 10
+#: Claim (2a)'s factor: "much faster" (Sec. 5.2.1) read as at least an order of magnitude.
+SPEEDUP_FACTOR = 10.0
+#: Per-seed standard deviations of the 3-seed full-profile pilot (the committed records of
+#: ``results/validate/doie-coverage/full/records``, at K = 500; pooled over the arms compared):
+#: coverage over ``egreedy``, ``bbe`` and ``doie``; coverage over ``eps = 0.001`` and ``0.3``;
+#: the natural log of the cover size over ``eps = 0.001`` and ``0.3``.
+PILOT_SD_COVERAGE_METHODS = 0.0551
+PILOT_SD_COVERAGE_RADII = 0.0726
+PILOT_SD_LOG_COVER = 0.0707
+
+
+def _power(sd: float, what: str) -> str:
+    mde = minimum_detectable_effect(sd, FULL_SEEDS)
+    return (f"with {FULL_SEEDS} seeds the full profile detects {what} of {mde:.3f} (two-sided "
+            f"5%, power 0.8; per-seed sd {sd:g} from the 3-seed full pilot)")  # fmt: skip
+
+
+CRITERION_COVERAGE = Criterion(
+    statistic="min(mean_doie - mean_egreedy, mean_doie - mean_bbe) of the fraction of the "
+              "40x40 grid covered after K episodes (Fig. 5.3)",
+    threshold=0.0, direction=">", seeds=FULL_SEEDS,
+    how_it_could_fail="epsilon-greedy or the count bonus covers at least as much of the maze "
+                      "as DOIE after K episodes",
+    power=_power(PILOT_SD_COVERAGE_METHODS, "a coverage difference"),
+)  # fmt: skip
+CRITERION_SPEEDUP = Criterion(
+    statistic="knownness speedup at the largest radius, mean |X_hat(eps_min)| / mean "
+              "|X_hat(eps_max)| of the cover sizes after K episodes (a query scans the cover, "
+              "Sec. 5.1.1, Fig. 5.5; Sec. 5.2.1's 'much faster' read as an order of magnitude)",
+    threshold=SPEEDUP_FACTOR, direction=">=", seeds=FULL_SEEDS,
+    how_it_could_fail="the unfiltered cover is already less than 10 times the coarse one: "
+                      "the agent's pairs are too few or too clustered for the filter to remove "
+                      "much, or the coarse radius makes DOIE range so widely its cover grows "
+                      "back",
+    power=_power(PILOT_SD_LOG_COVER, "a change in the log of the speedup") + f" (a speedup "
+          f"{math.exp(minimum_detectable_effect(PILOT_SD_LOG_COVER, FULL_SEEDS)):.2f} times "
+          "the factor); the pilot's speedup is about 1,800, so at this radius the test has "
+          "little bite",
+)  # fmt: skip
+CRITERION_FILTER_COST = Criterion(
+    statistic="mean coverage after K episodes at eps_min minus at eps_max (Fig. 5.5)",
+    threshold=0.0, direction=">", seeds=FULL_SEEDS,
+    how_it_could_fail="DOIE with the largest radius covers as much of the maze as with the "
+                      "smallest, or more",
+    power=_power(PILOT_SD_COVERAGE_RADII, "a coverage difference"),
+)  # fmt: skip
+
+
+def _coverage_lead(egreedy: np.ndarray, bbe: np.ndarray, doie: np.ndarray) -> float:
+    """Claim (1)'s statistic: DOIE's lead over the better baseline (mean coverages)."""
+    return float(min(np.mean(doie) - np.mean(egreedy), np.mean(doie) - np.mean(bbe)))
+
+
+def _ratio_of_means(small_eps: np.ndarray, large_eps: np.ndarray) -> float:
+    """Claim (2a)'s statistic: mean cover size at the small radius over at the large one."""
+    return float(np.mean(small_eps) / np.mean(large_eps))
+
+
+def _difference_of_means(small_eps: np.ndarray, large_eps: np.ndarray) -> float:
+    """Claim (2b)'s statistic: mean coverage at the small radius minus at the large one."""
+    return float(np.mean(small_eps) - np.mean(large_eps))
 
 
 # --------------------------------------------------------------------------------------------
@@ -348,7 +458,11 @@ def _mean_se(x: Sequence[float]) -> dict[str, float]:
 
 def summarize(records: list[dict[str, Any]], profile: str) -> dict[str, Any]:
     """Coverage after ``K`` episodes per method and per radius, cover sizes and their ratio,
-    success counts, and the verdicts of claims (1), (2a) and (2b)."""
+    success counts, and the verdicts of claims (1), (2a) and (2b): the pre-registered tests
+    :data:`CRITERION_COVERAGE`, :data:`CRITERION_SPEEDUP` and :data:`CRITERION_FILTER_COST`,
+    each with its stratified-bootstrap interval over seeds (strata: the arms compared, resampled
+    independently) beside the means, standard errors and per-seed values. A profile with one
+    seed per arm gives inconclusive verdicts with the point verdict kept."""
     groups: dict[tuple[str, float | None], list[dict[str, Any]]] = {}
     for r in records:
         c = r["config"]
@@ -374,37 +488,46 @@ def summarize(records: list[dict[str, Any]], profile: str) -> dict[str, Any]:
     for v in by_eps.values():
         v["cover_ratio"] = base_size / v["cover_size"]["mean"]
 
-    cov = {m: v["coverage"]["mean"] for m, v in methods.items()}
-    v1 = Verdict(
+    eps_list = [float(e) for e in eps_values]
+    lo, hi = by_eps[f"{eps_values[0]:g}"], by_eps[f"{eps_values[-1]:g}"]
+    cov_seeds = {m: v["coverage_per_seed"] for m, v in methods.items()}
+    t1 = CRITERION_COVERAGE.evaluate([cov_seeds[m] for m in METHODS], _coverage_lead)
+    v1 = Verdict.from_test(
         claim="DOIE covers the point maze faster than epsilon-greedy and than a bonus method",
         reference="thesis Sec. 5.2.1, Figure 5.3 ('Optimistic initialization quickly covers "
                   "the state space ... while the strongest baseline takes 2000 episodes')",
-        criterion=f"mean coverage of the 40x40 grid after K = {k} episodes: doie > egreedy "
-                  "and doie > bbe",
-        passed=bool(cov["doie"] > cov["egreedy"] and cov["doie"] > cov["bbe"]),
-        numbers={"episodes": k, "coverage": cov,
-                 "coverage_se": {m: v["coverage"]["se"] for m, v in methods.items()}},
+        result=t1,
+        numbers={"episodes": k, "coverage": {m: v["coverage"]["mean"] for m, v in methods.items()},
+                 "coverage_se": {m: v["coverage"]["se"] for m, v in methods.items()},
+                 "coverage_per_seed": cov_seeds},
     )  # fmt: skip
-    sizes = [by_eps[f"{e:g}"]["cover_size"]["mean"] for e in eps_values]
-    v2a = Verdict(
-        claim="a larger filter radius keeps a smaller covering set (faster knownness queries)",
-        reference="thesis Sec. 5.1.1 (Algorithm 2) and Figure 5.5 (speedup against radius)",
-        criterion=f"mean cover size after K = {k} episodes strictly decreasing in eps over "
-                  f"{[float(e) for e in eps_values]}",
-        passed=bool(all(b < a for a, b in zip(sizes[:-1], sizes[1:], strict=True))),
-        numbers={"episodes": k, "eps": [float(e) for e in eps_values], "cover_size": sizes,
+    size_seeds = [[_at(r, "cover_sizes", k) for r in groups[("doie", e)]]
+                  for e in (eps_values[0], eps_values[-1])]  # fmt: skip
+    t2a = CRITERION_SPEEDUP.evaluate(size_seeds, _ratio_of_means)
+    v2a = Verdict.from_test(
+        claim="filtering with a larger cover radius makes the knownness computation much faster "
+              "(a covering set at least 10 times smaller at the largest radius)",
+        reference="thesis Sec. 5.1.1 (Algorithm 2), Sec. 5.2.1 ('a filtering method that makes "
+                  "this process much faster') and Figure 5.5 (speedup against radius)",
+        result=t2a,
+        numbers={"episodes": k, "eps": eps_list,
+                 "cover_size": [by_eps[f"{e:g}"]["cover_size"]["mean"] for e in eps_values],
+                 "cover_size_se": [by_eps[f"{e:g}"]["cover_size"]["se"] for e in eps_values],
+                 "cover_size_per_seed": {"eps_min": size_seeds[0], "eps_max": size_seeds[1]},
                  "speedup_cover_ratio": [by_eps[f"{e:g}"]["cover_ratio"] for e in eps_values]},
     )  # fmt: skip
-    cov_eps = [by_eps[f"{e:g}"]["coverage"]["mean"] for e in eps_values]
-    v2b = Verdict(
+    t2b = CRITERION_FILTER_COST.evaluate([lo["coverage_per_seed"], hi["coverage_per_seed"]],
+                                         _difference_of_means)  # fmt: skip
+    v2b = Verdict.from_test(
         claim="more aggressive filtering (a larger radius) lowers exploration",
         reference="thesis Sec. 5.2.1, Figure 5.5 ('increasing the amount filtered decreases "
                   "exploration performance')",
-        criterion=f"mean coverage after K = {k} episodes at eps = {eps_values[-1]:g} lower than "
-                  f"at eps = {eps_values[0]:g}",
-        passed=bool(cov_eps[-1] < cov_eps[0]),
-        numbers={"episodes": k, "eps": [float(e) for e in eps_values], "coverage": cov_eps,
-                 "coverage_se": [by_eps[f"{e:g}"]["coverage"]["se"] for e in eps_values]},
+        result=t2b,
+        numbers={"episodes": k, "eps": eps_list,
+                 "coverage": [by_eps[f"{e:g}"]["coverage"]["mean"] for e in eps_values],
+                 "coverage_se": [by_eps[f"{e:g}"]["coverage"]["se"] for e in eps_values],
+                 "coverage_per_seed": {"eps_min": lo["coverage_per_seed"],
+                                       "eps_max": hi["coverage_per_seed"]}},
     )  # fmt: skip
     return {
         "measured": {"episodes": k, "methods": methods, "doie_by_eps": by_eps},
@@ -471,11 +594,12 @@ EXPERIMENT = register(Experiment(
     name="doie-coverage",
     title="DOIE's coverage of the point maze and the cover radius (Figures 5.3, 5.5)",
     claim="DOIE explores the point maze faster than epsilon-greedy and a count bonus (Fig. "
-          "5.3); a larger cover radius shrinks the covering set (faster knownness) and lowers "
-          "exploration (Fig. 5.5)",
-    criterion="coverage of the 40x40 grid after K episodes, mean over seeds: doie > egreedy "
-              "and doie > bbe; cover size strictly decreasing in eps; coverage at the largest "
-              "eps < at the smallest",
+          "5.3); a larger cover radius makes knownness much faster (a smaller covering set) "
+          "and lowers exploration (Fig. 5.5)",
+    criterion="pre-registered, 95% stratified bootstrap over seeds (10 per configuration in "
+              "the full profile): (1) min(doie - egreedy, doie - bbe) of mean coverage after K "
+              "episodes > 0; (2a) speedup |X_hat(eps_min)| / |X_hat(eps_max)| of mean cover "
+              "sizes >= 10; (2b) mean coverage at the smallest eps minus at the largest > 0",
     fairness="same maze, grid, network, optimiser, update rate, steps and seeds for every "
              "method; DOIE with the thesis's PointMaze hyperparameters (Table C.1); the bonus "
              "method keeps epsilon-greedy's schedule; read at K = 80 (quick) or 500 (full) "
@@ -484,4 +608,5 @@ EXPERIMENT = register(Experiment(
     run=run,
     summarize=summarize,
     rows=rows,
+    default_seeds={"quick": 1, "full": FULL_SEEDS},
 ))  # fmt: skip

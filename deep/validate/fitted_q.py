@@ -66,9 +66,17 @@ continuing), then ``steps`` full-batch Adam steps on the mean squared error. A s
 computes in float32 (its targets use the module's float32 bonus); the tabular side reads the
 same module's tables in float64 (a relative difference of order 1e-8, far below the criterion).
 
-**Criterion** (chosen before the runs): after training, :math:`\|Q_\theta - Q_{tab}\|_\infty /
-V_{MAX} \le 0.05` (:data:`CRITERION`) for *every* run of a rule (each environment, bonus scale
-and seed), one verdict per rule. Fairness: the network sees exactly the targets the theory
+**Criterion** (chosen before the runs; a pre-registered test, :mod:`deep.validate.stats`):
+for each rule, the statistic is the largest, over the *settings* of the rule (environment and
+bonus scale or knownness exponent), of the mean over seeds of the final
+:math:`\|Q_\theta - Q_{tab}\|_\infty / V_{MAX}`; the rule's claim is reproduced when the whole
+95% stratified-bootstrap interval of that statistic (the seeds of each setting resampled within
+the setting) lies below 0.05 (:data:`CRITERION`), not reproduced when it lies at or above, and
+inconclusive when it straddles 0.05. The maximum over settings, not a pooled mean or an IQM:
+the claim is that the target implements the rule in *every* setting, so one environment in
+which FQI lands elsewhere must be able to fail it. The full profile runs 10 seeds per setting
+(:data:`SEEDS_FULL`); the power note (:data:`POWER`) is from the 3-seed pilot. The worst single
+run is reported beside it. Fairness: the network sees exactly the targets the theory
 talks about, so what separates it from the tabular answer is optimisation error (a finite
 number of Adam steps per regression), the finite number of FQI rounds (``gamma^K`` times the
 initial distance, which for BBE at a large ``kappa`` is several ``V_MAX``), and float32
@@ -81,10 +89,15 @@ from a run's tabular fixed point to that of any other rule or scale on the same 
 resolution of the test) and how often the network is nearer its own rule's fixed point than
 every other one (``identified``); these are reported, not part of the pass criterion. The
 training budget (rounds, steps, learning rate) was fixed on pilot runs of one seed, not to make
-a verdict pass. A second verdict reads
-the bound of Sec. 6.2.2 off the same records: the tabular VMI and DOIE fixed points are at
-most ``V_MAX`` (within ``1e-9``) and the networks' within the criterion of it, while BBE's
-tabular fixed point exceeds ``V_MAX`` at the largest ``kappa``.
+a verdict pass.
+
+**The bound of Sec. 6.2.2** is a second verdict, read off the same records: the tabular VMI
+and DOIE fixed points are at most ``V_MAX`` (within ``1e-9``: the solver's certificate) and
+the networks' within the criterion of it, in *every* run. A bound is refuted by one run above
+it, so this verdict is the worst case over all runs, not an interval. That BBE's tabular fixed
+point exceeds ``V_MAX`` at the largest bonus scale is arithmetic (its bonus alone is
+``kappa max(B) / (1 - gamma)``), so it is reported beside the verdict, with BBE's ceiling
+``(1 + kappa max(B)) V_MAX`` and the networks' BBE values, and is not part of the criterion.
 """
 
 from __future__ import annotations
@@ -100,9 +113,11 @@ import torch
 from torch import nn
 
 from .base import Experiment, Verdict, register
+from .stats import Criterion
 
 __all__ = [
     "CRITERION",
+    "CONVERGENCE",
     "BOUND_TOL",
     "PROFILES",
     "Dataset",
@@ -120,6 +135,27 @@ __all__ = [
 
 #: Pass criterion: final ``||Q_net - Q_tab||_inf / V_MAX`` of every run of a rule.
 CRITERION = 0.05
+#: Seeds per setting of the full profile.
+SEEDS_FULL = 10
+#: The power note, from the 3-seed pilot (the records committed before this criterion): the
+#: per-seed standard deviation of the final sup / V_MAX of a setting was at most 0.0054
+#: (median 0.00045); with 10 seeds a setting's mean has a 95% interval of half-width about
+#: 1.96 * 0.0054 / sqrt(10) = 0.0034, so a setting whose mean is within about 0.003 of the
+#: criterion can come out inconclusive, and one further away is decided.
+POWER = ("pilot (3 seeds) per-seed sd of a setting's sup / V_MAX <= 0.0054, so the 95% "
+         "interval of a 10-seed mean is about +-0.0034: means within ~0.003 of 0.05 can be "
+         "inconclusive")  # fmt: skip
+#: The pre-registered test of each rule's convergence (module docstring).
+CONVERGENCE = Criterion(
+    statistic="max over the rule's settings of the mean over seeds of final "
+              "||Q_net - Q_tab||_inf / V_MAX",
+    threshold=CRITERION, direction="<", seeds=SEEDS_FULL,
+    how_it_could_fail="in some setting (environment, bonus scale) FQI with the rule's deep "
+                      "target ends, on average over seeds, 5% of V_MAX or more away from the "
+                      "rule's tabular fixed point (a target that implements another backup "
+                      "lands at that backup's fixed point instead)",
+    power=POWER,
+)  # fmt: skip
 #: Tolerance of "the tabular fixed point is at most V_MAX" (the solver's ``tol`` is 1e-10).
 BOUND_TOL = 1e-9
 #: Rules in the order of the verdicts (:data:`deep.targets.RULES`).
@@ -455,6 +491,11 @@ def run(config: dict[str, Any]) -> dict[str, Any]:
     }
 
 
+def _max_of_means(*settings: np.ndarray) -> float:
+    """The largest of the settings' mean final sup / V_MAX (:data:`CONVERGENCE`'s statistic)."""
+    return float(max(np.mean(x) for x in settings))
+
+
 def _max_by(records: list[dict[str, Any]], key: str) -> tuple[float, str]:
     worst = max(records, key=lambda r: r[key])
     return float(worst[key]), worst["config"]["id"]
@@ -520,14 +561,21 @@ def summarize(records: list[dict[str, Any]], profile: str) -> dict[str, Any]:
         if seps:
             numbers["min_separation_over_v_max"] = min(x["separation"] for x in seps)
             numbers["identified"] = f"{sum(x['identified'] for x in seps)}/{len(seps)}"
+        settings: dict[str, list[float]] = {}
+        for r in rs:
+            c = r["config"]
+            settings.setdefault(f"{c['env']} {_setting(c)}".strip(), []).append(
+                r["sup_over_v_max"])
+        names = sorted(settings)
+        result = CONVERGENCE.evaluate([np.asarray(settings[k]) for k in names],
+                                      _max_of_means)  # fmt: skip
+        numbers["mean_sup_over_v_max_by_setting"] = {k: float(np.mean(settings[k]))
+                                                     for k in names}  # fmt: skip
         measured["per_rule"][rule] = numbers
-        verdicts.append(Verdict(
+        verdicts.append(Verdict.from_test(
             claim=f"FQI with the {rule!r} deep target converges to the fixed point of the "
                   f"same rule's tabular backup on the empirical model",
-            reference=_REFERENCES[rule],
-            criterion=f"max over runs of ||Q_net - Q_tab||_inf / V_MAX <= {CRITERION}",
-            passed=bool(worst <= CRITERION),
-            numbers=numbers,
+            reference=_REFERENCES[rule], result=result, numbers=numbers,
         ).to_dict())  # fmt: skip
 
     bound: dict[str, dict[str, dict[str, float]]] = {}
@@ -563,13 +611,13 @@ def summarize(records: list[dict[str, Any]], profile: str) -> dict[str, Any]:
         }
         measured["bound"] = numbers
         verdicts.append(Verdict(
-            claim="VMI's and DOIE's values stay at most V_MAX while BBE's exceed it at a large "
-                  "bonus scale",
+            claim="VMI's and DOIE's values stay at most V_MAX (BBE's exceed it at a large "
+                  "bonus scale: reported, arithmetic)",
             reference="thesis Sec. 6.2.2 (after Eq. 6.5); Eq. 5.1",
-            criterion=f"tabular VMI/DOIE max Q / V_MAX <= 1 + {BOUND_TOL:g}, network's <= 1 + "
-                      f"{CRITERION}, and tabular BBE max Q / V_MAX > 1 at the largest kappa",
-            passed=bool(tab_max <= 1.0 + BOUND_TOL and net_max <= 1.0 + CRITERION
-                        and bbe_big > 1.0),
+            criterion=f"in every run (a bound: the worst case, no interval): tabular VMI/DOIE "
+                      f"max Q / V_MAX <= 1 + {BOUND_TOL:g} and the network's <= 1 + "
+                      f"{CRITERION}; fails if one run of either rule is above",
+            passed=bool(tab_max <= 1.0 + BOUND_TOL and net_max <= 1.0 + CRITERION),
             numbers=numbers,
         ).to_dict())  # fmt: skip
     return {"measured": measured, "verdicts": verdicts}
@@ -608,9 +656,10 @@ EXPERIMENT = register(Experiment(
           "converges to the fixed point of the same rule's tabular backup on the empirical "
           "model; VMI's and DOIE's values stay at most V_MAX, BBE's may exceed it at a large "
           "bonus scale (Sec. 6.2.2).",
-    criterion=f"per rule: max over runs of ||Q_net - Q_tab||_inf / V_MAX <= {CRITERION} after "
-              "training; bound: tabular VMI/DOIE max Q <= V_MAX, network's within the "
-              "criterion, BBE's tabular max Q > V_MAX at the largest kappa",
+    criterion=f"per rule: the 95% interval of the largest setting mean (over {SEEDS_FULL} "
+              f"seeds) of final ||Q_net - Q_tab||_inf / V_MAX below {CRITERION}; bound: in "
+              "every run, tabular VMI/DOIE max Q <= V_MAX and the network's within the "
+              "criterion (BBE's values above V_MAX at the largest kappa are reported)",
     fairness="The network regresses on exactly the targets whose per-pair mean is the tabular "
              "backup (squared loss, full batch, every pair in the data), so the remaining gap "
              "is optimisation error, the finite number of FQI rounds and float32. 5% of V_MAX "
@@ -623,5 +672,5 @@ EXPERIMENT = register(Experiment(
     run=run,
     summarize=summarize,
     rows=rows,
-    default_seeds={"quick": 1, "full": 3},
+    default_seeds={"quick": 1, "full": SEEDS_FULL},
 ))  # fmt: skip

@@ -29,13 +29,20 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-from tabular.sweep import canonical_json, make_dirs, remove_empty, run_sweep, write_atomic
+from tabular.sweep import (
+    canonical_json,
+    load_record,
+    make_dirs,
+    remove_empty,
+    run_sweep,
+    write_atomic,
+)
 
 from . import EXPERIMENT_MODULES
 from .base import PROFILES, get
 
 __all__ = ["ValidationResult", "Staleness", "code_files", "code_fingerprint", "default_out",
-           "stale_records", "validate", "rows_csv", "CODE_FILE"]  # fmt: skip
+           "stale_records", "stored_summary", "validate", "rows_csv", "CODE_FILE"]  # fmt: skip
 
 #: The file beside ``records/`` holding the fingerprint of the code that produced them.
 CODE_FILE = "code.json"
@@ -95,11 +102,21 @@ def _imports(path: Path, module: str) -> list[str]:
     return out
 
 
+#: Modules of the validation package that no record depends on: the registry, the verdict
+#: words and records of :mod:`.base`, the statistics of the summaries, and this runner. A
+#: record is a function of its configuration and of the code its experiment's ``run``
+#: reaches; verdicts are recomputed from the records by ``summarize``, so a new experiment in
+#: the registry or a change in how intervals are computed leaves stored records valid. (The
+#: experiment's own module is fingerprinted whole: its ``summarize`` sits beside its ``run``.)
+NOT_TRAINING = ("deep.validate", "deep.validate.base", "deep.validate.stats",
+                "deep.validate.runner")  # fmt: skip
+
+
 def code_files(name: str) -> list[str]:
     """The source files (relative to the repository) that experiment ``name``'s records
     depend on: its module and everything it imports within :data:`CODE_PACKAGES`, directly or
     not, imports inside functions included, with the ``__init__.py`` of every package on the
-    way (they run on import). Sorted."""
+    way (they run on import), except the modules of :data:`NOT_TRAINING`. Sorted."""
     if name not in EXPERIMENT_MODULES:
         raise ValueError(f"experiment name = {name!r} is not one of {sorted(EXPERIMENT_MODULES)}")
     todo = [f"deep.validate.{EXPERIMENT_MODULES[name]}"]
@@ -107,7 +124,8 @@ def code_files(name: str) -> list[str]:
     files: set[Path] = set()
     while todo:
         module = todo.pop()
-        if module in seen or module.split(".")[0] not in CODE_PACKAGES:
+        if module in seen or module.split(".")[0] not in CODE_PACKAGES or \
+                module in NOT_TRAINING:
             continue
         seen.add(module)
         path = _module_path(module)
@@ -186,6 +204,46 @@ def rows_csv(rows: list[dict[str, Any]]) -> str:
     return buf.getvalue()
 
 
+def _summary_of(exp: Any, profile: str, seeds: int, records: list[dict[str, Any]]) -> dict:
+    """The summary of ``records`` as :func:`validate` stores it (tuples become lists)."""
+    summary = {
+        "experiment": exp.name,
+        "title": exp.title,
+        "claim": exp.claim,
+        "criterion": exp.criterion,
+        "fairness": exp.fairness,
+        "profile": profile,
+        "seeds": seeds,
+        "runs": len(records),
+        **exp.summarize(records, profile),
+    }
+    return json.loads(canonical_json(summary))
+
+
+def stored_summary(name: str, profile: str = "full",
+                   out: str | os.PathLike[str] | None = None) -> dict[str, Any] | None:  # fmt: skip
+    """The summary of the stored records of experiment ``name`` under ``profile`` (its
+    default seeds) in ``out`` (default :func:`default_out`), computed from them without
+    training or writing anything; ``None`` unless every record of the sweep is there and
+    was produced by the current code (:func:`stale_records`, with a stored fingerprint)."""
+    exp = get(name)
+    if profile not in PROFILES:
+        raise ValueError(f"profile = {profile!r} is not one of {list(PROFILES)}")
+    out_dir = Path(out) if out is not None else default_out(name, profile)
+    if not (out_dir / "records").is_dir() or _stored(out_dir) is None:
+        return None
+    if stale_records(name, out_dir) is not None:
+        return None
+    seeds = exp.default_seeds[profile]
+    records = []
+    for c in exp.configs(profile, seeds):
+        record = load_record(out_dir / "records" / f"{c['id']}.json", c)
+        if record is None:
+            return None
+        records.append(record)
+    return _summary_of(exp, profile, seeds, records)
+
+
 def validate(
     name: str,
     profile: str = "quick",
@@ -240,19 +298,7 @@ def validate(
             (out_dir / CODE_FILE).unlink(missing_ok=True)
             remove_empty(made)
         raise
-    measured = exp.summarize(outcome.records, profile)
-    summary = {
-        "experiment": exp.name,
-        "title": exp.title,
-        "claim": exp.claim,
-        "criterion": exp.criterion,
-        "fairness": exp.fairness,
-        "profile": profile,
-        "seeds": seeds,
-        "runs": len(outcome.records),
-        **measured,
-    }
-    summary = json.loads(canonical_json(summary))  # as stored: tuples become lists
+    summary = _summary_of(exp, profile, seeds, outcome.records)
     if out_dir is not None:
         write_atomic(out_dir / "summary.json", canonical_json(summary))
         write_atomic(out_dir / f"{exp.name}.csv", rows_csv(exp.rows(outcome.records)))

@@ -50,8 +50,9 @@ __all__ = [
 
 #: The three verdicts of a measured claim are :mod:`deep.validate.base`'s.
 
-#: How an effect must lie against its threshold for the claim to hold.
-DIRECTIONS = (">", "<")
+#: How an effect must lie against its threshold for the claim to hold (``">="`` and ``"<="``
+#: admit the threshold itself: a statistic on a grid, such as a ratio of grid points).
+DIRECTIONS = (">", "<", ">=", "<=")
 
 
 def iqm(scores: Any) -> float:
@@ -130,18 +131,24 @@ def stratified_bootstrap(
 
 def three_way(interval: Interval, threshold: float, direction: str = ">") -> str:
     """The verdict of ``effect <direction> threshold`` given the effect's ``interval``: the
-    whole interval beyond the threshold reproduces, the whole interval on the other side (or
-    on it) does not, an interval that straddles it is inconclusive."""
+    whole interval on the claim's side of the threshold reproduces, the whole interval on the
+    other side does not, an interval that straddles it is inconclusive. With ``">"`` (``"<"``)
+    an interval touching the threshold is not on the claim's side; with ``">="`` (``"<="``)
+    it is."""
     if direction not in DIRECTIONS:
         raise ValueError(f"direction = {direction!r} is not one of {DIRECTIONS}")
     if not math.isfinite(threshold):
         raise ValueError(f"threshold = {threshold!r} must be finite")
     lo, hi = interval.low, interval.high
-    if direction == "<":
+    if direction in ("<", "<="):
         lo, hi, threshold = -hi, -lo, -threshold
-    if lo > threshold:
+    if direction in (">", "<"):
+        holds, fails = lo > threshold, hi <= threshold
+    else:
+        holds, fails = lo >= threshold, hi < threshold
+    if holds:
         return REPRODUCED
-    if hi <= threshold:
+    if fails:
         return NOT_REPRODUCED
     return INCONCLUSIVE
 
@@ -164,29 +171,56 @@ def minimum_detectable_effect(sd: float, n: int, *, alpha: float = 0.05,
 @dataclass(frozen=True)
 class Criterion:
     """A pre-registered test: what is measured, the threshold and direction that decide it,
-    and the seed count; fixed before any data (:meth:`describe` is what the docstring and the
-    summary state), then :meth:`evaluate` on the runs."""
+    the seed count, how it could fail and its power note; fixed before any data
+    (:meth:`describe` is what the docstring and the summary state), then :meth:`evaluate` on
+    the runs.
+
+    ``power`` says the smallest effect the design can detect (:func:`minimum_detectable_effect`
+    on a pilot's spread, or why the statistic needs no such note)."""
 
     statistic: str
     threshold: float
     direction: str
     seeds: int
     how_it_could_fail: str
+    power: str = ""
 
     def __post_init__(self) -> None:
         if self.direction not in DIRECTIONS:
             raise ValueError(f"direction = {self.direction!r} is not one of {DIRECTIONS}")
         if isinstance(self.seeds, bool) or not isinstance(self.seeds, int) or self.seeds < 2:
             raise ValueError(f"seeds = {self.seeds!r} must be an integer >= 2")
+        if not math.isfinite(self.threshold):
+            raise ValueError(f"threshold = {self.threshold!r} must be finite")
 
     def describe(self) -> str:
-        return (f"{self.statistic} {self.direction} {self.threshold:g}, 95% stratified "
-                f"bootstrap interval over {self.seeds} seeds; fails if "
-                f"{self.how_it_could_fail}")  # fmt: skip
+        text = (f"{self.statistic} {self.direction} {self.threshold:g}, 95% stratified "
+                f"bootstrap interval over {self.seeds} seeds per configuration in the full "
+                f"profile; fails if {self.how_it_could_fail}")  # fmt: skip
+        return f"{text}; power: {self.power}" if self.power else text
 
     def evaluate(self, strata: Sequence[Any], statistic: Callable[..., float], *,
                  seed: int = 0) -> dict[str, Any]:  # fmt: skip
-        """The interval of ``statistic`` over ``strata`` and its verdict."""
+        """The interval of ``statistic`` over ``strata`` and its verdict, with
+        ``"point_verdict"``: where the estimate alone lies (the verdict of a zero-width
+        interval at it). A stratum with fewer than 2 runs (a one-seed profile) gives no
+        interval: the verdict is inconclusive, the estimate and point verdict are kept."""
+        runs = [int(np.asarray(s).size) for s in strata] if strata else []
+        if runs and min(runs) < 2:
+            xs = [np.asarray(s, dtype=np.float64).reshape(-1) for s in strata]
+            estimate = float(statistic(*xs))
+            if not math.isfinite(estimate):
+                raise ValueError(f"statistic of {self.statistic!r} is not finite: {estimate!r}")
+            point = three_way(Interval(estimate, estimate, estimate, 0.95), self.threshold,
+                              self.direction)  # fmt: skip
+            return {"criterion": self.describe(),
+                    "interval": {"estimate": estimate, "low": None, "high": None,
+                                 "confidence": 0.95},
+                    "verdict": INCONCLUSIVE, "point_verdict": point,
+                    "why": f"{min(runs)} run(s) in a stratum: no interval"}  # fmt: skip
         interval = stratified_bootstrap(strata, statistic, seed=seed)
+        point = three_way(Interval(interval.estimate, interval.estimate, interval.estimate,
+                                   interval.confidence), self.threshold, self.direction)
         return {"criterion": self.describe(), "interval": interval.to_dict(),
-                "verdict": three_way(interval, self.threshold, self.direction)}  # fmt: skip
+                "verdict": three_way(interval, self.threshold, self.direction),
+                "point_verdict": point}  # fmt: skip

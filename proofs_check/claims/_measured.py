@@ -4,7 +4,11 @@ from its records under the ledger's profile (``quick`` or ``full``).
 
 The records live in the experiment's default directory (``$SIMLEMMA_RESULTS/validate/<name>/
 <profile>``, ``results/`` by default): a later ``simlemma check`` loads them instead of
-training again, and a killed one resumes. Several checks of one experiment share one
+training again, and a killed one resumes. Under the quick profile a claim reads the committed
+full profile (10 seeds) when all its records are there and were produced by the current code
+(:func:`deep.validate.runner.stored_summary`: read only): that is the measurement of record,
+and the quick profile's one-seed runs, whose tested claims can only be inconclusive, are
+trained only when it is missing or stale. Several checks of one experiment share one
 computation: the first takes a lock on the directory, the others wait and load its records.
 Without torch, a measured claim is "not checkable here".
 
@@ -48,8 +52,15 @@ RECOMPUTED_PROFILES = ("quick",)
 
 
 def _summary(experiment: str, profile: str) -> dict[str, Any]:
-    from deep.validate.runner import default_out, validate
+    """The summary the claim reads: under a recomputed profile, the committed full profile's
+    when its records are complete and were produced by the current code (the measurement of
+    record, 10 seeds; read, never rewritten), else the profile's own, trained if needed."""
+    from deep.validate.runner import default_out, stored_summary, validate
 
+    if profile in RECOMPUTED_PROFILES:
+        of_record = stored_summary(experiment, "full")
+        if of_record is not None:
+            return of_record
     out = default_out(experiment, profile)
     with _locked(out):  # two local workers: the runs are independent, one torch thread each
         return validate(experiment, profile, out=out, jobs=min(2, os.cpu_count() or 1)).summary
@@ -93,10 +104,24 @@ def measured_evidence(
     reproduced = verdict == REPRODUCED
 
     def fmt(x: Any) -> str:
+        if isinstance(x, dict):
+            return "{" + ", ".join(f"{k}: {fmt(v)}" for k, v in x.items()) + "}"
+        if isinstance(x, list):
+            return "[" + ", ".join(fmt(v) for v in x) + "]"
         return f"{x:.3g}" if isinstance(x, float) else str(x)
 
+    def item(k: str, x: Any) -> str:
+        if k == "interval" and isinstance(x, dict):  # a pre-registered test's interval
+            if x.get("low") is None:
+                return f"estimate {fmt(x.get('estimate'))} (no interval: one seed)"
+            return (f"estimate {fmt(x['estimate'])}, {x['confidence']:.0%} interval "
+                    f"[{fmt(x['low'])}, {fmt(x['high'])}]")  # fmt: skip
+        return f"{k} {fmt(x)}"
+
+    # per-seed values stay in summary.json: the evidence line gives what decided the verdict
     text = "; ".join(
-        f"{v['verdict']}: " + ", ".join(f"{k} {fmt(x)}" for k, x in v["numbers"].items())
+        f"{v['verdict']}: " + ", ".join(item(k, x) for k, x in v["numbers"].items()
+                                        if not k.endswith("_per_seed"))
         for v in chosen
     )
     return Evidence(

@@ -11,7 +11,8 @@ claim(
     "Sec. 5.2.1, Figure 5.3",
     "DOIE (optimistic initialisation through knownness) covers the point maze faster than "
     "epsilon-greedy exploration and than a count-bonus method: more of the maze's cells "
-    "visited after the same number of episodes, averaged over seeds.",
+    "visited after the same number of episodes (95% interval over 10 seeds of the smaller of "
+    "the two differences above 0).",
     Status.REPRODUCED,
     measured=True,
 )
@@ -19,8 +20,9 @@ claim(
 claim(
     "fig-5.5-cover-size",
     "Sec. 5.1.1 (Algorithm 2), Figure 5.5",
-    "A larger filter radius eps keeps a smaller covering set, so knownness queries get "
-    "faster (the cost of a query grows with the size of the set).",
+    "Filtering with a larger radius eps makes the knownness computation much faster: at the "
+    "largest radius the covering set is at least 10 times smaller than at the smallest (a "
+    "query's cost grows with the size of the set; 95% interval over 10 seeds).",
     Status.REPRODUCED,
     measured=True,
 )
@@ -29,7 +31,8 @@ claim(
     "fig-5.5-exploration",
     "Sec. 5.2.1, Figure 5.5",
     "More aggressive filtering (a larger radius) lowers exploration: DOIE's coverage after "
-    "the same number of episodes is lower at the largest radius than at the smallest.",
+    "the same number of episodes is lower at the largest radius than at the smallest (95% "
+    "interval over 10 seeds).",
     Status.REPRODUCED,
     measured=True,
 )

@@ -11,7 +11,8 @@ claim(
     "Sec. 6.3, Figure 6.1 and its footnote 3",
     "With Q targets clipped at V_MAX, VMI keeps learning at bonus scales at least 10x larger "
     "than the one at which BBE's return collapses (kappa_half, the largest kappa keeping half "
-    "of the best return: VMI's >= 10 x BBE's), with count-based and learned uncertainty.",
+    "of the best return: the 95% interval over 10 seeds of log10(VMI's / BBE's) at least 1), "
+    "with count-based and learned uncertainty.",
     Status.REPRODUCED,
     measured=True,
 )
@@ -19,7 +20,9 @@ claim(
 claim(
     "fig-6.1-small-kappa",
     "Sec. 6.3 (Figure 6.1)",
-    "At small bonus scales BBE and VMI perform alike (returns within a quarter of the best).",
+    "At small bonus scales BBE and VMI perform alike: at every kappa <= 1 (a first visit's "
+    "bonus at most the largest reward) their returns, paired by seed, differ by less than a "
+    "quarter of the optimal episode return (95% interval over 10 seeds).",
     Status.REPRODUCED,
     measured=True,
 )
@@ -28,7 +31,7 @@ claim(
     "sec-6.2.2-bounded",
     "Eq. 6.4-6.5, Sec. 6.2.2",
     "Trained without clipping, VMI's values stay at most V_MAX (max Q / V_MAX <= 1.05, network "
-    "error allowed) at every bonus scale, while BBE's exceed V_MAX at the largest scale.",
+    "error allowed) in every run at every bonus scale.",
     Status.REPRODUCED,
     measured=True,
 )

@@ -20,7 +20,8 @@ for _rule, _ref in _RULES.items():
         _ref + " (the deep target and the tabular backup are one rule)",
         f"On a one-hot MDP with frozen exact counts, fitted Q iteration with the '{_rule}' "
         "deep target converges to the fixed point of the same rule's tabular backup on the "
-        "empirical model: sup-norm distance / V_MAX <= 0.05 after training.",
+        "empirical model: in every setting the mean over 10 seeds of the final sup-norm "
+        "distance / V_MAX is below 0.05 (95% interval of the largest setting's mean).",
         Status.REPRODUCED,
         measured=True,
     )
@@ -28,8 +29,8 @@ for _rule, _ref in _RULES.items():
 claim(
     "fitted-q-bounded",
     "Sec. 6.2.2 (after Eq. 6.5); Eq. 5.1",
-    "Trained on the same frozen data, VMI's and DOIE's values stay at most V_MAX, while BBE's "
-    "exceed it at a large bonus scale (as their tabular fixed points do).",
+    "Trained on the same frozen data, VMI's and DOIE's values stay at most V_MAX in every run "
+    "(as their tabular fixed points do).",
     Status.REPRODUCED,
     measured=True,
 )

@@ -76,11 +76,13 @@ def _fmt(x: Any) -> str:
 def cmd_validate(args: argparse.Namespace) -> int:
     if importlib.util.find_spec("torch") is None:
         raise UsageError('needs torch: pip install -e ".[deep]" (the CPU wheel torch==2.13.0)')
-    from deep.validate import names
+    from deep.validate import missing, names
     from deep.validate.runner import default_out, validate
 
     if args.name not in names():
         raise UsageError(f"NAME {args.name!r} is not one of {names()}")
+    if missing(args.name) is not None:
+        raise UsageError(f"{args.name} {missing(args.name)}")
     if args.backend != "dask" and args.scheduler is not None:
         raise UsageError("--scheduler needs --backend dask")
     out = args.out if args.out is not None else str(default_out(args.name, args.profile))
@@ -136,7 +138,8 @@ def register(sub: Any) -> None:
         epilog=HELP,
         formatter_class=argparse.RawDescriptionHelpFormatter,
     )
-    p.add_argument("name", metavar="NAME", help="cfn-counts, vmi-vs-bbe, doie-coverage, fitted-q")
+    p.add_argument("name", metavar="NAME",
+                   help="cfn-counts, vmi-vs-bbe, doie-coverage, fitted-q, deep-sea")
     p.add_argument("--profile", choices=("quick", "full"), default="quick",
                    help="quick (CI-sized, minutes) or full (the README's table)")  # fmt: skip
     p.add_argument("--seeds", type=_positive_int, help="seeds per configuration")

@@ -41,6 +41,7 @@ from .optimism import OPTIMISM_METHODS, OptimismData, optimism_data, plot_optimi
 from .options import OptionsData, options_data, plot_options
 from .registry import FIGURES, FigureEntry
 from .validate_cfn_counts import plot_validate_cfn_counts, validate_cfn_counts_data
+from .validate_deep_sea import plot_validate_deep_sea, validate_deep_sea_data
 from .validate_doie_coverage import plot_validate_doie_coverage, validate_doie_coverage_data
 from .validate_fitted_q import plot_validate_fitted_q, validate_fitted_q_data
 from .validate_vmi_vs_bbe import plot_validate_vmi_vs_bbe, validate_vmi_vs_bbe_data
@@ -74,10 +75,12 @@ __all__ = [
     "plot_optimism",
     "plot_options",
     "plot_validate_cfn_counts",
+    "plot_validate_deep_sea",
     "plot_validate_doie_coverage",
     "plot_validate_fitted_q",
     "plot_validate_vmi_vs_bbe",
     "validate_cfn_counts_data",
+    "validate_deep_sea_data",
     "validate_doie_coverage_data",
     "validate_fitted_q_data",
     "validate_vmi_vs_bbe_data",
@@ -90,23 +93,30 @@ def _needs_deep(name: str) -> bool:
     return name.startswith("validate-")
 
 
-def _deep_available() -> bool:
+def _requires(name: str) -> tuple[str, ...]:
+    """The packages figure ``name`` needs beyond the core (deep-sea: bsuite as well)."""
+    if not _needs_deep(name):
+        return ()
+    return ("torch", "gymnasium", *(("bsuite",) if name == "validate-deep-sea" else ()))
+
+
+def _available(name: str) -> bool:
     import importlib.util
 
-    return all(importlib.util.find_spec(m) is not None for m in ("torch", "gymnasium"))
+    return all(importlib.util.find_spec(m) is not None for m in _requires(name))
 
 
 def _names(only: str | Iterable[str] | None) -> list[str]:
     if only is None:  # every figure this installation can draw
-        deep = _deep_available()
-        return [n for n in FIGURES if deep or not _needs_deep(n)]
+        return [n for n in FIGURES if _available(n)]
     names = [only] if isinstance(only, str) else list(only)
     unknown = [n for n in names if n not in FIGURES]
     if unknown:
         raise ValueError(f"only = {unknown!r} names unknown figures; known: {sorted(FIGURES)}")
-    missing = [n for n in names if _needs_deep(n)]
-    if missing and not _deep_available():
-        raise ValueError(f"figures {missing} need the deep layer: pip install -e '.[deep]'")
+    missing = [n for n in names if not _available(n)]
+    if missing:
+        raise ValueError(f"figures {missing} need the deep layer: pip install -e '.[deep]' "
+                         "(validate-deep-sea: '.[deep,validate]')")  # fmt: skip
     return list(dict.fromkeys(names))
 
 

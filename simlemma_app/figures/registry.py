@@ -21,6 +21,7 @@ from .knownness import knownness_data, plot_knownness
 from .optimism import optimism_data, plot_optimism
 from .options import options_data, plot_options
 from .validate_cfn_counts import plot_validate_cfn_counts, validate_cfn_counts_data
+from .validate_deep_sea import plot_validate_deep_sea, validate_deep_sea_data
 from .validate_doie_coverage import plot_validate_doie_coverage, validate_doie_coverage_data
 from .validate_fitted_q import plot_validate_fitted_q, validate_fitted_q_data
 from .validate_vmi_vs_bbe import plot_validate_vmi_vs_bbe, validate_vmi_vs_bbe_data
@@ -71,4 +72,6 @@ FIGURES: dict[str, FigureEntry] = {
                                           "Fig. 5.3, 5.5 analog: maze coverage, cover radius"),
     "validate-fitted-q": FigureEntry(validate_fitted_q_data, plot_validate_fitted_q,
                                      "fitted Q iteration vs the tabular backup of each rule"),
+    "validate-deep-sea": FigureEntry(validate_deep_sea_data, plot_validate_deep_sea,
+                                     "bsuite's DeepSea scaling plot: optimism vs dithering"),
 }

@@ -18,7 +18,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from ._common import readonly
-from .validation import experiment_root, find_validation, quick_run
+from .validation import band_note, experiment_root, find_validation, mean_band, quick_run
 
 if TYPE_CHECKING:  # pragma: no cover
     from matplotlib.figure import Figure
@@ -79,9 +79,10 @@ class ValidateCFNCountsData:
         Checkpoints (interactions).
     curves : tuple of str
         The series of ``mse`` and ``pearson`` (every series of the records).
-    mse, mse_se : (K, C) ndarray
-        MSE against :math:`1/\sqrt N` over the visited states: mean over seeds and its
-        standard error (0 with one seed).
+    mse, mse_low, mse_high : (K, C) ndarray
+        MSE against :math:`1/\sqrt N` over the visited states: mean over seeds and its 95%
+        percentile-bootstrap interval over seeds (:func:`.validation.mean_band`; with one
+        seed ``mse_low == mse_high == mse``).
     pearson : (K, C) ndarray
         Pearson correlation with :math:`1/\sqrt N`, mean over seeds.
     verdicts : tuple of dict
@@ -99,7 +100,8 @@ class ValidateCFNCountsData:
     steps: np.ndarray
     curves: tuple[str, ...]
     mse: np.ndarray
-    mse_se: np.ndarray
+    mse_low: np.ndarray
+    mse_high: np.ndarray
     pearson: np.ndarray
     verdicts: tuple[dict[str, Any], ...]
 
@@ -161,19 +163,19 @@ def validate_cfn_counts_data(
     curves = (*CFN_SERIES, "rnd", "rnd-l2")
     steps = np.asarray(series["cfn"]["steps"], dtype=np.float64)
 
-    def stat(name: str, key: str) -> tuple[np.ndarray, np.ndarray]:
-        x = np.array([[m[key] for m in seed] for seed in per_seed[name]], dtype=np.float64)
-        se = x.std(axis=0, ddof=1) / np.sqrt(len(x)) if len(x) > 1 else np.zeros(x.shape[1])
-        return x.mean(axis=0), se
+    def stat(name: str, key: str) -> np.ndarray:
+        """``(n_seeds, C)``: the metric of every seed at every checkpoint."""
+        return np.array([[m[key] for m in seed] for seed in per_seed[name]], dtype=np.float64)
 
-    mse = [stat(n, "mse") for n in curves]
+    mse = [mean_band(stat(n, "mse"), axis=0) for n in curves]
     return ValidateCFNCountsData(
         source=source, profile=profile, seeds=seeds, scatter=scatter, target=tuple(targets),
         bonus=tuple(bonuses), calibrated=tuple(calibrated),
         pooled_pearson=tuple(pooled),
         steps=readonly(steps),
-        curves=curves, mse=readonly([m for m, _ in mse]), mse_se=readonly([s for _, s in mse]),
-        pearson=readonly([stat(n, "pearson")[0] for n in curves]),
+        curves=curves, mse=readonly([m for m, _, _ in mse]),
+        mse_low=readonly([lo for _, lo, _ in mse]), mse_high=readonly([hi for _, _, hi in mse]),
+        pearson=readonly([stat(n, "pearson").mean(axis=0) for n in curves]),
         verdicts=tuple(summary["verdicts"]),
     )  # fmt: skip
 
@@ -184,7 +186,8 @@ def plot_validate_cfn_counts(data: ValidateCFNCountsData) -> Figure:
     point per visited state and seed at the last checkpoint, with the identity line (the
     theory: a pseudocount method should lie on it). RND's panel shows its bonus after the
     oracle affine fit. Right column: the MSE against :math:`1/\sqrt N` over time for CFN and
-    its ablations (Fig. 3.3; bands: standard error over seeds), and every series' Pearson
+    its ablations (Fig. 3.3; bands: 95% bootstrap interval of the mean over the seeds,
+    :func:`.validation.mean_band`; none with one seed), and every series' Pearson
     correlation over time."""
     from matplotlib.figure import Figure
 
@@ -213,16 +216,17 @@ def plot_validate_cfn_counts(data: ValidateCFNCountsData) -> Figure:
     for k, name in enumerate(data.curves):
         if name not in CFN_SERIES:
             continue
-        m, se = data.mse[k], data.mse_se[k]
+        m, lo, hi = data.mse[k], data.mse_low[k], data.mse_high[k]
         ax.plot(data.steps, m, color=COLORS[name], marker="o", markersize=3, label=LABELS[name])
-        if np.any(se > 0):
-            ax.fill_between(data.steps, np.maximum(m - se, 1e-12), m + se, color=COLORS[name],
-                            alpha=0.2, linewidth=0)  # fmt: skip
+        if len(data.seeds) > 1:
+            ax.fill_between(data.steps, np.maximum(lo, 1e-12), np.maximum(hi, 1e-12),
+                            color=COLORS[name], alpha=0.2, linewidth=0)  # fmt: skip
     ax.set_yscale("log")
     ax.set_xlabel("interactions")
     ax.set_ylabel(r"MSE vs $1/\sqrt{N}$ (visited states)")
     ax.set_title("Fig. 3.3 analogue: lower is better", fontsize="medium")
-    ax.legend(fontsize="x-small")
+    ax.legend(fontsize="x-small", title=f"mean; {band_note(len(data.seeds))}",
+              title_fontsize="x-small")  # fmt: skip
 
     ax = axes["pearson"]
     for k, name in enumerate(data.curves):

@@ -1,0 +1,43 @@
+"""The README's validation table is computed from the committed full-profile summaries
+(simlemma_app.validation_table), so a regenerated profile that is not carried into the README,
+or a hand edit of the table, fails here."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+from simlemma_app import validation_table as vt
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+def test_the_readme_table_is_the_rendering_of_the_committed_summaries():
+    text = (ROOT / "README.md").read_text()
+    assert text.count(vt.START) == 1 and text.count(vt.END) == 1
+    block = text[text.index(vt.START):text.index(vt.END) + len(vt.END)]
+    summaries = vt.load_summaries(ROOT / "results")
+    assert [s["experiment"] for s in summaries] == list(vt.EXPERIMENTS)
+    assert all(s["profile"] == "full" and s["seeds"] >= 10 for s in summaries)
+    assert block == vt.readme_block(ROOT / "results")
+
+
+def test_a_measurement_shows_the_interval_the_estimate_or_the_worst_case():
+    tested = {"numbers": {"x": 1.0, "interval": {"estimate": 0.5, "low": 0.25, "high": 0.75,
+                                                "confidence": 0.95}}}  # fmt: skip
+    assert vt.measurement(tested) == "0.5 [0.25, 0.75]"
+    one = {"numbers": {"interval": {"estimate": 0.5, "low": None, "high": None}}}
+    assert vt.measurement(one) == "0.5 (one seed: no interval)"
+    bound = {"numbers": {"vmi_max": 1.0125, "bbe_max": 21.0, "largest_kappa": 100.0, "n": 3}}
+    assert vt.measurement(bound) == "vmi_max 1.012; bbe_max 21"
+    assert vt.measurement({"numbers": {}}) == "-"
+    # a bound shows the worst case it is decided on, whatever the key order
+    named = {"numbers": {"bbe_max_q_over_v_max": 8.0, "largest_kappa": 100.0,
+                         "vmi_max_q_over_v_max": 1.12}}  # fmt: skip
+    assert vt.measurement(named) == "vmi_max_q_over_v_max 1.12"
+
+
+def test_a_pipe_in_a_cell_does_not_split_the_row():
+    s = {"experiment": "e", "seeds": 10, "runs": 20, "verdicts": [
+        {"claim": "a | b", "reference": "r", "numbers": {}, "verdict": "v"}]}
+    row = vt.render([s]).splitlines()[-1]
+    assert row == "| `e` (10, 20) | a \\| b (r) | - | v |"
