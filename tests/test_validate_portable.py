@@ -6,7 +6,12 @@ trajectory amplifies their last-bit differences. Each experiment's quick profile
 natively and with the portable settings (``ATEN_CPU_CAPABILITY=default``,
 ``MKL_CBWR=COMPATIBLE``, set before torch loads): its records differ, and its verdicts must
 be the same (issue "Verdicts with statistical power", item 4). A claim tested with an
-interval is inconclusive on one seed, so its point verdict is compared as well."""
+interval is inconclusive on one seed, so its point verdict is compared as well.
+
+The comparison costs two quick profiles per experiment (4.6 minutes for all five on 2 cores),
+so CI compares one experiment of each kind of training: fitted Q iteration (``fitted-q``), a
+novelty module under a fixed policy (``cfn-counts``) and the DQN (``deep-sea``);
+``SIMLEMMA_PORTABLE_ALL=1`` compares all five (on 2026-12-21 they agreed, 5 of 5)."""
 
 from __future__ import annotations
 
@@ -35,7 +40,12 @@ def _verdicts(name: str, out, portable: bool) -> list[tuple[str, str | None]]:
     return [(v["verdict"], v["numbers"].get("point_verdict")) for v in summary["verdicts"]]
 
 
-@pytest.mark.parametrize("name", names())
+#: One experiment of each kind of training; all with ``SIMLEMMA_PORTABLE_ALL=1``.
+CI_EXPERIMENTS = ("cfn-counts", "fitted-q", "deep-sea")
+
+
+@pytest.mark.parametrize("name", names() if os.environ.get("SIMLEMMA_PORTABLE_ALL") == "1"
+                         else [n for n in names() if n in CI_EXPERIMENTS])  # fmt: skip
 def test_verdicts_are_the_same_under_native_and_portable_kernels(name, tmp_path):
     native = _verdicts(name, tmp_path / "native", portable=False)
     portable = _verdicts(name, tmp_path / "portable", portable=True)
