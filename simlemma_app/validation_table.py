@@ -18,12 +18,9 @@ from typing import Any
 
 from ._format import sig
 
-__all__ = ["BOUND_KEYS", "END", "EXPERIMENTS", "START", "load_summaries", "measurement", "render",
+__all__ = ["BOUND_KEYS", "END", "START", "load_summaries", "measurement", "render",
            "readme_block"]  # fmt: skip
 
-#: The experiments in the order of the thesis (:func:`deep.validate.names`, without importing
-#: torch).
-EXPERIMENTS = ("cfn-counts", "vmi-vs-bbe", "doie-coverage", "fitted-q")
 #: The numbers a bound's verdict is decided on (its worst cases over every run), by name; a
 #: summary stores its numbers in key order, so the first ones are not necessarily these.
 BOUND_KEYS = ("vmi_max_q_over_v_max", "vmi_doie_max_q_tabular_over_v_max",
@@ -34,9 +31,12 @@ END = "<!-- /validation-table -->"
 
 
 def load_summaries(root: str | os.PathLike[str] = "results") -> list[dict[str, Any]]:
-    """The full profile's stored summary of every experiment under ``root`` (those stored)."""
+    """The full profile's stored summary of every experiment under ``root`` (those stored), in
+    the registry's order (:func:`deep.validate.names`, which imports no torch)."""
+    from deep.validate import names
+
     out = []
-    for name in EXPERIMENTS:
+    for name in names():
         path = Path(root) / "validate" / name / "full" / "summary.json"
         if path.is_file():
             out.append(json.loads(path.read_text()))

@@ -168,6 +168,10 @@ def test_the_stored_summary_reads_a_complete_fresh_sweep_and_writes_nothing(fake
     code["fp"] = "b" * 16  # other code: not the measurement of record
     assert runner.stored_summary("fitted-q", "full", out=out) is None
     code["fp"] = "a" * 16
+    fingerprint = (out / runner.CODE_FILE).read_bytes()
+    (out / runner.CODE_FILE).unlink()  # records that carry no fingerprint
+    assert runner.stored_summary("fitted-q", "full", out=out) is None
+    (out / runner.CODE_FILE).write_bytes(fingerprint)
     (out / "records" / "r1.json").unlink()  # an unfinished sweep
     assert runner.stored_summary("fitted-q", "full", out=out) is None
     assert runner.stored_summary("fitted-q", "full", out=tmp_path / "none") is None

@@ -230,9 +230,9 @@ def stored_summary(name: str, profile: str = "full",
     if profile not in PROFILES:
         raise ValueError(f"profile = {profile!r} is not one of {list(PROFILES)}")
     out_dir = Path(out) if out is not None else default_out(name, profile)
-    if not (out_dir / "records").is_dir() or _stored(out_dir) is None:
-        return None
-    if stale_records(name, out_dir) is not None:
+    # records of other code, or without a fingerprint, are stale (an empty directory is not,
+    # and returns None below at its first missing record)
+    if not (out_dir / "records").is_dir() or stale_records(name, out_dir) is not None:
         return None
     seeds = exp.default_seeds[profile]
     records = []
