@@ -3,6 +3,8 @@
 The record (:class:`deep.dqn.DQNRecord`) holds everything the run measured and nothing that
 depends on the machine: wall-clock timings are returned apart (and written to a separate
 ``.timing.json`` file when asked), so the same command twice gives byte-identical records.
+``config.env`` may be any registered gymnasium id with ``Discrete`` actions and ``Box``
+observations (:mod:`deep.gym_ids`), not only a name of :data:`deep.envs.ENVIRONMENTS`.
 """
 
 from __future__ import annotations
@@ -15,6 +17,7 @@ from typing import Any
 from tabular.sweep import write_atomic
 
 from .dqn import DQNConfig, DQNRecord, train
+from .gym_ids import available, check_v_max
 
 __all__ = ["run", "record_json"]
 
@@ -33,14 +36,23 @@ def run(
     """Train ``config`` with one torch thread; returns ``(record, timings)``.
 
     With ``out`` (a directory), writes ``<name>.json`` (the record) and ``<name>.timing.json``
-    (the timings), ``name`` built from the rule, novelty, kappa and seed.
+    (the timings), ``name`` built from the environment (a ``/`` of a gymnasium namespace
+    written ``--``), rule, novelty, kappa and seed. A gymnasium id is made available to
+    :func:`deep.dqn.train` for the run (:func:`deep.gym_ids.available`); a rule that needs
+    V_MAX there needs ``config.v_max`` (:func:`deep.gym_ids.check_v_max`).
     """
     timings: dict[str, float] = {}
-    record = train(config, progress=progress, timings=timings)  # one thread, inside train
+    if not isinstance(config, DQNConfig):
+        raise TypeError(f"config must be a DQNConfig, got {type(config).__name__}")
+    with available(config.env, env_kwargs=config.env_kwargs):
+        check_v_max(config.env, config.rule, config.clip, config.v_max,
+                    env_kwargs=config.env_kwargs)  # fmt: skip
+        record = train(config, progress=progress, timings=timings)  # one thread, inside train
     if out is not None:
         out = Path(out)
         out.mkdir(parents=True, exist_ok=True)
-        name = (f"{config.env}__{config.rule}__{config.novelty or 'none'}__kappa{config.kappa:g}"
+        env = config.env.replace("/", "--")
+        name = (f"{env}__{config.rule}__{config.novelty or 'none'}__kappa{config.kappa:g}"
                 f"{'__clip' if config.clip else ''}__seed{config.seed}")  # fmt: skip
         write_atomic(out / f"{name}.json", record_json(record))
         write_atomic(out / f"{name}.timing.json", json.dumps(timings, indent=1) + "\n")

@@ -114,6 +114,11 @@ class Profile:
         Monte Carlo samples.
     seed : int
         Base seed; each check derives its own from it and the claim id (:meth:`rng_seed`).
+    train : bool
+        Whether a measured claim whose committed full-profile records are missing or stale
+        may train its experiment's records under this profile (needs torch; ``simlemma check
+        --train``). Off by default: measured claims then read the committed records only
+        (:mod:`proofs_check.claims._measured`).
     """
 
     name: str
@@ -121,6 +126,7 @@ class Profile:
     restarts: int
     samples: int
     seed: int = 20261212
+    train: bool = False
 
     def rng_seed(self, claim_id: str, salt: str = "") -> int:
         """A deterministic seed for one check of one claim."""

@@ -3,6 +3,8 @@
 from __future__ import annotations
 
 import os
+import re
+import textwrap
 from pathlib import Path
 
 from tabular.sweep import write_atomic
@@ -10,8 +12,14 @@ from tabular.sweep import write_atomic
 from .equations import EQUATIONS
 from .runner import LedgerResult
 
-__all__ = ["evidence_line", "table", "summary_line", "coverage_line", "coverage_markdown",
-           "claims_markdown", "write_claims_md"]
+__all__ = ["evidence_line", "machine_independent", "table", "summary_line", "coverage_line",
+           "coverage_markdown", "claims_markdown", "measured_source_line", "unchecked_lines",
+           "write_claims_md"]
+
+
+#: The width of the terminal table's reference column; a longer reference wraps (no cell of
+#: the table is ever cut).
+REFERENCE_WIDTH = 40
 
 
 def _fmt_ratio(x: float | None) -> str:
@@ -32,8 +40,36 @@ def _refuted_lines(ev: dict) -> list[str]:
     return out
 
 
+#: A number the checks print at rounding level: one decimal of mantissa (``f"{x:.1e}"``), any
+#: exponent ``<= 0``. Measured quantities are printed with more digits and are left alone.
+_ROUNDOFF = re.compile(r"(?<![\w.])[-+]?\d\.\de[-+]\d\d\b")
+#: The classes a rounding-level number is shown as, smallest first: (bound, text).
+ROUNDOFF_CLASSES = ((1e-10, "< 1e-10"), (1e-6, "< 1e-6"))
+
+
+def _roundoff_class(match: re.Match[str]) -> str:
+    x = abs(float(match.group(0)))
+    for bound, text in ROUNDOFF_CLASSES:
+        if x < bound:
+            return text
+    return match.group(0)
+
+
+def machine_independent(text: str) -> str:
+    """``text`` with every rounding-level number (``d.de-XX`` below ``1e-6``, and ``0.0e+00``)
+    replaced by its class in :data:`ROUNDOFF_CLASSES`: ``"< 1e-10"`` (float64 rounding, exact
+    zeros included) or ``"< 1e-6"`` (float32 and solver tolerances).
+
+    Such residuals (``max |difference| 4.4e-16``) are the floating-point rounding of the CPU,
+    BLAS and library versions at hand: the same code gives ``1.8e-15`` on one machine and
+    ``0.0e+00`` on another. The committed report shows the bound they meet, so it is what the
+    code produces on every machine; the exact values stay in the ledger's JSON."""
+    return _ROUNDOFF.sub(_roundoff_class, text)
+
+
 def evidence_line(ev: dict) -> str:
-    """One short line per piece of evidence: kind, verdict, counts and worst ratio."""
+    """One short line per piece of evidence: kind, verdict, counts and worst ratio, with
+    rounding-level residuals shown by class (:func:`machine_independent`)."""
     parts = [ev["kind"], "ok" if ev["passed"] else "FAILED"]
     if ev.get("instances"):
         parts.append(f"n={ev['instances']}")
@@ -41,11 +77,15 @@ def evidence_line(ev: dict) -> str:
         parts.append(f"worst={_fmt_ratio(ev['worst_ratio'])}")
     if ev.get("residual") is not None:
         parts.append(f"residual={ev['residual']}")
-    return " ".join(parts) + f": {ev['summary']}"
+    return machine_independent(" ".join(parts) + f": {ev['summary']}")
 
 
 def table(res: LedgerResult) -> str:
-    """The terminal table: id, reference, status, evidence (first line of each check)."""
+    """The terminal table: id, reference, status, basis, evidence (the kind of each check).
+
+    No cell is cut: the id, status and basis columns are as wide as their widest cell, and a
+    reference longer than :data:`REFERENCE_WIDTH` wraps onto continuation lines (at spaces,
+    or mid-word for a longer word) under its own column."""
     rows = []
     for c in res.claims:
         ev = "; ".join(
@@ -56,14 +96,70 @@ def table(res: LedgerResult) -> str:
         status = c.display_status if c.ok else f"{c.status} (claimed: {c.claimed})"
         rows.append((c.id, c.reference, status, c.basis_text, ev))
     head = ("id", "thesis", "status", "basis", "evidence")
-    caps = (22, 40, 60, 18)
-    w = [min(caps[i], max(len(str(r[i])) for r in [head, *rows])) for i in range(4)]
-    lines = ["  ".join(h.ljust(w[i]) if i < 4 else h for i, h in enumerate(head))]
-    for r in rows:
-        lines.append(
-            "  ".join(str(x)[: w[i]].ljust(w[i]) if i < 4 else str(x) for i, x in enumerate(r))
-        )
+    refs = [textwrap.wrap(r[1], REFERENCE_WIDTH, break_on_hyphens=False) or [""] for r in rows]
+    widths = [[len(r[0]) for r in rows], [len(x) for ref in refs for x in ref],
+              [len(r[2]) for r in rows], [len(r[3]) for r in rows]]
+    w = [max([len(h), *ws]) for h, ws in zip(head, widths, strict=False)]
+
+    def line(cells: tuple[str, ...]) -> str:
+        return "  ".join([*(x.ljust(w[i]) for i, x in enumerate(cells[:4])), cells[4]]).rstrip()
+
+    lines = [line(head)]
+    for r, ref in zip(rows, refs, strict=True):
+        lines.append(line((r[0], ref[0], r[2], r[3], r[4])))
+        lines += [line(("", more, "", "", "")) for more in ref[1:]]
     return "\n".join(lines)
+
+
+def _measurements(res: LedgerResult) -> list[tuple[str, dict]]:
+    """(claim id, details) of every measurement evidence of ``res``, in ledger order."""
+    return [(c.id, e.get("details", {})) for c in res.claims for e in c.evidence
+            if e["kind"] == "measurement"]  # fmt: skip
+
+
+def unchecked_lines(res: LedgerResult) -> list[str]:
+    """One line per reason a measured claim is not checkable here, with the claims it
+    concerns: ``not checkable here (fig-3.2-accuracy, ...): <reason>``."""
+    by_reason: dict[str, list[str]] = {}
+    for cid, d in _measurements(res):
+        if d.get("reproduced") is None and d.get("reason"):
+            ids = by_reason.setdefault(d["reason"], [])
+            if cid not in ids:
+                ids.append(cid)
+    return [f"not checkable here ({', '.join(ids)}): {why}" for why, ids in by_reason.items()]
+
+
+def measured_source_line(res: LedgerResult) -> str:
+    """Where the measured evidence came from, in one line (empty without measured claims):
+    per experiment its records (directory and profile) and code fingerprint, then the
+    machine(s) that trained them (:func:`deep.validate.runner.machine_text`; "machine not
+    recorded" for records stored before the machine was)."""
+    from deep.validate.runner import machine_text
+
+    seen: dict[str, dict] = {}
+    for _, d in _measurements(res):
+        if d.get("experiment") and d["experiment"] not in seen:
+            seen[d["experiment"]] = d
+    if not seen:
+        return ""
+    used, unused, machines = [], [], {}
+    for name, d in seen.items():
+        if d.get("reproduced") is None:
+            unused.append(name)
+            continue
+        how = "trained now" if d.get("trained") else "stored"
+        used.append(f"{d.get('source', '?')} ({d.get('source_profile', '?')} profile, {how}, "
+                    f"code {d.get('fingerprint', '?')})")  # fmt: skip
+        ms = d.get("machines")
+        text = ("this machine" if d.get("trained") else
+                "; ".join(machine_text(m) for m in ms) if ms else "machine not recorded")
+        machines.setdefault(text, []).append(name)
+    if not used:
+        return f"measured evidence: none usable here ({', '.join(unused)}: see above)"
+    where = (next(iter(machines)) if len(machines) == 1 else
+             "; ".join(f"{', '.join(n)}: {m}" for m, n in machines.items()))
+    text = f"measured evidence: records {', '.join(used)}; produced on: {where}"
+    return text + (f"; none usable for {', '.join(unused)} (see above)" if unused else "")
 
 
 def summary_line(res: LedgerResult) -> str:

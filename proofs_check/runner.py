@@ -193,8 +193,10 @@ def _profile_key(profile: Profile) -> str:
 def _stored_check(cid: str, name: str, prof: Profile, store: str | None) -> dict[str, Any]:
     """:func:`run_check`, through the store: a finished check's evidence is read back, a new
     one written atomically as soon as it is computed (so a killed run loses only the checks in
-    flight)."""
-    if store is None:
+    flight). The checks of a measured claim bypass the store: they read the validation
+    records, which change without the ledger's code changing (a sweep finishes, a profile is
+    regenerated), and reading them costs little."""
+    if store is None or get(cid).measured:
         return run_check(cid, name, prof)
     path = Path(store) / f"{cid}__{name}.json"
     if path.is_file():

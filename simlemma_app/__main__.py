@@ -1,7 +1,9 @@
-"""``python -m simlemma_app`` runs the ``simlemma`` command line."""
+"""``python -m simlemma_app`` runs the ``simlemma`` command line (importing the module runs
+nothing)."""
 
 import sys
 
 from .cli import main
 
-sys.exit(main())
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,8 +1,9 @@
 """The ``simlemma`` command line.
 
-Sub-commands: ``bounds`` (every bound side by side), ``witness`` (build a tightness witness),
-``compare`` (two models from ``.npz`` files), ``figures`` (regenerate the plots). Bad input is
-a usage error: a message naming the argument and value on standard error, exit status 2.
+Sub-commands: ``bounds`` (every bound side by side), ``witness`` (build a tightness witness;
+``--save`` writes its two models as ``.npz`` files), ``compare`` (two models from ``.npz``
+files), ``figures`` (regenerate the plots). Bad input is a usage error: a message naming the
+argument and value on standard error, exit status 2.
 """
 
 from __future__ import annotations
@@ -230,7 +231,8 @@ def _clip_path(text: str, limit: int) -> str:
     return text[:head] + "..." + text[-(limit - 3 - head):]
 
 
-#: The longest error line the command prints (prefix ``simlemma CMD: error: `` included).
+#: The longest error line the command prints, its prefix (``simlemma CMD: error:`` and a
+#: space) included.
 MAX_LINE = 200
 
 
@@ -421,8 +423,17 @@ def cmd_witness(args: argparse.Namespace) -> int:
     kind = args.kind.replace("-", "_")
     _, required, optional = WITNESS_SPECS[args.kind]
     kwargs = {n: getattr(args, n) for n in (*required, *optional) if getattr(args, n) is not None}
+    save = getattr(args, "save", None)
+    if save is not None:
+        if Path(save[0]).absolute() == Path(save[1]).absolute():
+            raise UsageError(f"--save: M.npz and M_HAT.npz are the same file {save[0]!r}")
+        save = [output_file(save[0], "--save"), output_file(save[1], "--save")]
     wit = w.WITNESSES[kind](**kwargs)
     d = wit.to_dict()
+    if save is not None:
+        for model, target in zip((wit.mdp, wit.mdp_hat), save, strict=True):
+            target.parent.mkdir(parents=True, exist_ok=True)
+            save_model(model, target)
     if args.json:
         print(json.dumps(d, indent=2))
         return 0
@@ -463,6 +474,9 @@ def cmd_witness(args: argparse.Namespace) -> int:
             m = getattr(wit, label)
             print(f"{label}.P[s, a, s'] =\n{m.P}")
             print(f"{label}.R[s, a] =\n{m.R}")
+    if save is not None:
+        print(f"saved        mdp to {str(save[0])!r}, mdp_hat to {str(save[1])!r}   (simlemma "
+              "compare M.npz M_HAT.npz reads them)")  # fmt: skip
     return 0
 
 
@@ -513,10 +527,59 @@ WITNESS_SPECS: dict[str, tuple[str, list[str], list[str]]] = {
 }
 
 
+# ---------------------------------------------------------------- model files
+# The one model file format, read by _load_mdp (compare, worst-case) and written by save_model
+# (witness --save): an uncompressed .npz archive of P (S, A, S) and R (S, A) float64 arrays and
+# a scalar gamma (a tabular.MDP), or horizon instead of gamma (a tabular.FiniteHorizonMDP), or
+# gamma and kind = 'options' (a tabular.OptionModel).
+
+def _model_arrays(model: Any) -> dict[str, np.ndarray]:
+    """The arrays of ``model`` in the model file format, in the order they are written."""
+    from tabular import MDP, FiniteHorizonMDP, OptionModel
+
+    if not isinstance(model, (MDP, FiniteHorizonMDP, OptionModel)):
+        raise TypeError(f"model must be a tabular MDP, FiniteHorizonMDP or OptionModel, got "
+                        f"{type(model).__name__}")  # fmt: skip
+    arrays = {"P": np.asarray(model.P, dtype=np.float64),
+              "R": np.asarray(model.R, dtype=np.float64)}  # fmt: skip
+    if isinstance(model, FiniteHorizonMDP):
+        arrays["horizon"] = np.array(int(model.horizon), dtype=np.int64)
+    else:
+        arrays["gamma"] = np.array(float(model.gamma), dtype=np.float64)
+        if isinstance(model, OptionModel):
+            arrays["kind"] = np.array("options")
+    return arrays
+
+
+def save_model(model: Any, path: str | os.PathLike[str]) -> Path:
+    """Write ``model`` (a :class:`tabular.MDP`, :class:`tabular.FiniteHorizonMDP` or
+    :class:`tabular.OptionModel`) to ``path`` in the format :func:`_load_mdp` reads (arrays
+    ``P``, ``R`` and ``gamma``, or ``horizon``; ``kind = 'options'`` for an option model),
+    atomically, and return the path.
+
+    The bytes depend only on the model: the archive members have a fixed order and a fixed
+    timestamp (``numpy.savez`` stamps the time of writing), so the same model always gives the
+    same file. ``numpy.load`` reads it like any ``.npz``.
+    """
+    import zipfile
+
+    from tabular.sweep import atomic_target
+
+    arrays = _model_arrays(model)
+    p = Path(path)
+    with atomic_target(p) as tmp, zipfile.ZipFile(tmp, "w", zipfile.ZIP_STORED) as archive:
+        for key, array in arrays.items():
+            info = zipfile.ZipInfo(f"{key}.npy", date_time=(1980, 1, 1, 0, 0, 0))
+            info.external_attr = 0o644 << 16
+            with archive.open(info, "w") as member:
+                np.lib.format.write_array(member, array, allow_pickle=False)
+    return p
+
+
 # ---------------------------------------------------------------- compare
 def _load_mdp(path: str, label: str):
     """An MDP (P, R, gamma), FiniteHorizonMDP (P, R, horizon) or OptionModel (P, R, gamma and
-    kind='options') from an ``.npz`` file."""
+    kind='options') from an ``.npz`` file (the format :func:`save_model` writes)."""
     from tabular import MDP, FiniteHorizonMDP, OptionModel
 
     p = input_file(path, label)
@@ -726,7 +789,8 @@ def build_parser() -> argparse.ArgumentParser:
         help="build the MDP pair that attains a tight or sharp bound",
         description="Build the model pair attaining a tight bound, or the sharp bound (the "
         "exact supremum) of a family in every regime, compute its exact value gap from the "
-        "models, and print it next to the bound; --json emits both models' arrays.",
+        "models, and print it next to the bound; --json emits both models' arrays, --save "
+        "writes them as model files ('simlemma compare' and 'simlemma worst-case' read them).",
         epilog=SEE_NOTATION,
         formatter_class=fmt,
     )
@@ -764,6 +828,12 @@ def build_parser() -> argparse.ArgumentParser:
         for name in optional:
             pk.add_argument(
                 "--" + name.replace("_", "-"), type=helps[name][0], help=optional_helps[name]
+            )
+        if kind != "l1-drift-sharp":  # a pair of chains, not of models
+            pk.add_argument(
+                "--save", nargs=2, metavar=("M.npz", "M_HAT.npz"),
+                help="also write mdp and mdp_hat as model files for 'simlemma compare' and "
+                "'simlemma worst-case' (arrays P, R and gamma, or horizon)",
             )
         pk.add_argument("--json", action="store_true", help="emit models, gap and bound as JSON")
         pk.set_defaults(func=cmd_witness)

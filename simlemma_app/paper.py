@@ -97,6 +97,25 @@ FIGURE_CAPTIONS: dict[str, str] = {
     "the formula, across counts and coin-flip dimensions.",
     "knownness": "In the spirit of Figure 5.1: points, covering set, and exact and approximate "
     "knownness along a line.",
+    # the validation experiments (simlemma validate), drawn from their stored records
+    "validate-cfn-counts": "The cfn-counts validation run, in the spirit of Figures 3.2, 3.3, "
+    "A.3 and A.4: each novelty module's bonus against the true 1/sqrt(N(s)), with the identity "
+    "line on the same axes, and the error of CFN and of its ablations over training.",
+    "validate-vmi-vs-bbe": "The vmi-vs-bbe validation run, an analog of Figure 6.1: the mean "
+    "return against the bonus scale kappa for BBE and VMI, per novelty module, with clipping "
+    "on and off, and the largest max Q / V_MAX of each run against the bound of 1 that VMI's "
+    "targets respect (Eq. 6.4-6.5).",
+    "validate-doie-coverage": "The doie-coverage validation run, at the small scale of Figures "
+    "5.3 and 5.5: the coverage of the point maze over episodes for each method, and the "
+    "coverage and the size of the covering set against the cover radius.",
+    "validate-fitted-q": "The fitted-q validation run: for each setting (environment, rule and "
+    "its parameter), the distance between the network's Q and the tabular fixed point of the "
+    "same rule over the rounds of fitted Q iteration, as the mean over seeds with its 95% "
+    "bootstrap interval.",
+    "validate-deep-sea": "The deep-sea validation run as bsuite's DeepSea scaling plot: the "
+    "episodes each method needs to solve DeepSea against its size N, with dithering's 2^N "
+    "line on the same axes, the episodes to a first success, and bsuite's score of each "
+    "method.",
 }
 
 _CHAPTERS: dict[str, str] = {
@@ -245,9 +264,11 @@ def _caption(name: str) -> str:
         from . import figures
 
         compute = figures.FIGURES[name][0]
-        doc = (compute.__doc__ or "").strip().splitlines()
-        if doc and doc[0].strip():
-            return doc[0].strip()
+        # the docstring's first paragraph, whole: its first line alone may stop mid-sentence
+        first = (compute.__doc__ or "").strip().split("\n\n", 1)[0]
+        text = " ".join(first.split()).replace("``", "")
+        if text:
+            return text if text.endswith((".", "!", "?")) else text + "."
     except Exception:  # a figure module that does not import must not stop the report
         pass
     return f"Figure {name}."

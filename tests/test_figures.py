@@ -176,12 +176,17 @@ def test_compute_functions_reject_bad_input_naming_the_argument(call, match):
 
 
 def test_write_figures_writes_non_empty_png_and_pdf(tmp_path, monkeypatch):
-    # The default computes of the new figures take up to a minute; write them from tiny inputs.
-    for name, compute in NEW_TINY.items():
-        monkeypatch.setitem(fg.FIGURES, name, fg.FIGURES[name]._replace(compute=compute))
+    # Every committed figure, PNG and PDF, is rebuilt in full and compared byte for byte by
+    # tests/test_committed_outputs.py; here the default call's contract (every registered
+    # figure, both formats, a nested directory made, no temporary file left) on a registry of
+    # the new figures drawn from tiny inputs and one cheap figure of the thesis.
+    registry = {name: fg.FIGURES[name]._replace(compute=compute)
+                for name, compute in NEW_TINY.items()}  # fmt: skip
+    registry["figure-4-2"] = fg.FIGURES["figure-4-2"]
+    monkeypatch.setattr(fg, "FIGURES", registry)
     out = tmp_path / "nested" / "figures"
     paths = fg.write_figures(out)
-    assert paths == [out / f"{n}.{e}" for n in fg.FIGURES for e in ("png", "pdf")]
+    assert paths == [out / f"{n}.{e}" for n in registry for e in ("png", "pdf")]
     for p in paths:
         head = p.read_bytes()[:8]
         assert p.stat().st_size > 1000

@@ -5,6 +5,7 @@ stale instead of retraining or silently reusing them."""
 
 from __future__ import annotations
 
+import dataclasses
 import json
 import shutil
 from pathlib import Path
@@ -114,20 +115,22 @@ def _full_records(tmp_path, monkeypatch, stored: str | None) -> Path:
     return out
 
 
+def _no_training(*args, **kwargs):
+    raise AssertionError("without --train, committed records are only read, never trained")
+
+
+@pytest.mark.parametrize("profile", ["full", "quick"])
 @pytest.mark.parametrize("stored", ["0123456789abcdef", None])
-def test_a_full_measured_claim_says_its_records_are_stale(tmp_path, monkeypatch, stored):
+def test_a_measured_claim_says_its_records_are_stale(tmp_path, monkeypatch, stored, profile):
     out = _full_records(tmp_path, monkeypatch, stored)
     before = {p: p.read_bytes() for p in out.rglob("*") if p.is_file()}
-
-    def no_training(*args, **kwargs):
-        raise AssertionError("a stale full profile must not be retrained or reloaded")
-
-    monkeypatch.setattr(_measured, "_summary", no_training)
-    ev = _measured.measured_evidence("fitted-q", PROFILES["full"], lambda v: True)
+    monkeypatch.setattr(_measured, "_trained", _no_training)
+    ev = _measured.measured_evidence("fitted-q", PROFILES[profile], lambda v: True)
     current = runner.code_fingerprint("fitted-q")
     assert ev.details["reproduced"] is None and ev.passed
-    assert current in ev.summary
+    assert current in ev.summary and ev.details["reason"] in ev.summary
     assert "rerun `simlemma validate fitted-q --profile full` to refresh" in ev.summary
+    assert "or `simlemma check --train` (needs torch) trains them here" in ev.summary
     if stored is None:
         assert "carry no code fingerprint" in ev.summary
     else:
@@ -136,25 +139,75 @@ def test_a_full_measured_claim_says_its_records_are_stale(tmp_path, monkeypatch,
         )
     assert {p: p.read_bytes() for p in out.rglob("*") if p.is_file()} == before
     # the ledger reports it as not checkable here, and the run still succeeds
-    res = run_ledger("full", only=["fitted-q-plain"])
+    res = run_ledger(profile, only=["fitted-q-plain"])
     (claim,) = res.claims
     assert claim.status == Status.NOT_CHECKABLE.value and claim.ok
     assert {p: p.read_bytes() for p in out.rglob("*") if p.is_file()} == before
+    assert not runner.default_out("fitted-q", "quick").exists()
+
+
+def test_check_prints_why_a_claim_is_not_checkable(tmp_path, monkeypatch, capsys):
+    from simlemma_app.cli import main
+
+    _full_records(tmp_path, monkeypatch, "0123456789abcdef")
+    monkeypatch.chdir(tmp_path)
+    assert main(["check", "--only", "fitted-q-plain", "--no-store"]) == 0
+    out = capsys.readouterr().out.splitlines()
+    (why,) = [line for line in out if line.startswith("not checkable here (fitted-q-plain): ")]
+    assert "were produced by code 0123456789abcdef" in why and "check --train" in why
+    assert any(line.startswith("measured evidence: none usable here (fitted-q") for line in out)
+
+
+def _summary_json(out: Path, runs: int = 1) -> dict:
+    verdict = {"claim": "x", "verdict": base.REPRODUCED, "passed": True, "numbers": {"d": 0.01}}
+    summary = {"experiment": "fitted-q", "profile": "full", "seeds": 10, "runs": runs,
+               "verdicts": [verdict]}  # fmt: skip
+    (out / "summary.json").write_text(json.dumps(summary))
+    return summary
 
 
 def test_full_records_of_the_current_code_are_read(tmp_path, monkeypatch):
-    _full_records(tmp_path, monkeypatch, runner.code_fingerprint("fitted-q"))
-    verdict = {"claim": "x", "verdict": base.REPRODUCED, "passed": True, "numbers": {"d": 0.01}}
-    seen = []
+    out = _full_records(tmp_path, monkeypatch, runner.code_fingerprint("fitted-q"))
+    _summary_json(out)
+    monkeypatch.setattr(_measured, "_trained", _no_training)
+    for profile in ("full", "quick"):  # the committed full profile is the measurement of record
+        ev = _measured.measured_evidence("fitted-q", PROFILES[profile], lambda v: True)
+        assert ev.details["reproduced"] is True and "stale" not in ev.details
+        assert ev.details["source"] == str(out) and ev.details["source_profile"] == "full"
+        assert ev.details["fingerprint"] == runner.code_fingerprint("fitted-q")
+        assert ev.details["machines"] is None  # records stored before machines were
+        assert ev.summary.startswith("fitted-q (full profile, 10 seed(s)): reproduced")
 
-    def summary(experiment, profile):
-        seen.append((experiment, profile))
-        return {"verdicts": [verdict], "profile": profile, "seeds": 3, "runs": 1}
 
-    monkeypatch.setattr(_measured, "_summary", summary)
-    ev = _measured.measured_evidence("fitted-q", PROFILES["full"], lambda v: True)
-    assert seen == [("fitted-q", "full")] and ev.details["reproduced"] is True
-    assert "stale" not in ev.details
+def test_a_summary_that_does_not_cover_the_records_is_not_read(tmp_path, monkeypatch):
+    out = _full_records(tmp_path, monkeypatch, runner.code_fingerprint("fitted-q"))
+    found = runner.read_summary("fitted-q", "full")
+    assert found.summary is None and "no readable summary.json" in found.reason
+    _summary_json(out, runs=2)  # a summary of another sweep
+    found = runner.read_summary("fitted-q", "full")
+    assert found.summary is None and "reports 2 runs" in found.reason
+    _summary_json(out, runs=1)
+    assert runner.read_summary("fitted-q", "full").summary["runs"] == 1
+    with pytest.raises(ValueError, match="experiment name = 'nope'"):
+        runner.read_summary("nope")
+    with pytest.raises(ValueError, match="profile = 'medium'"):
+        runner.read_summary("fitted-q", "medium")
+
+
+def test_training_stores_the_machine_beside_the_records(fake, tmp_path):
+    out = tmp_path / "full"
+    runner.validate("fitted-q", "full", out=out)
+    stored = json.loads((out / runner.MACHINE_FILE).read_text())
+    assert stored["fingerprint"] == "a" * 16
+    (m,) = stored["machines"]
+    assert m == runner.machine("loky") and m["cpus"] and m["python"]
+    found = runner.read_summary("fitted-q", "full", out=out)
+    assert found.machines == [m] and found.machines_text() == runner.machine_text(m)
+    before = (out / runner.MACHINE_FILE).read_bytes()
+    runner.validate("fitted-q", "full", out=out)  # nothing trained: nothing to add
+    assert (out / runner.MACHINE_FILE).read_bytes() == before
+    text = runner.machine_text({**m, "backend": "dask"})
+    assert "records trained on the cluster's workers" in text
 
 
 def test_the_stored_summary_reads_a_complete_fresh_sweep_and_writes_nothing(fake, tmp_path):
@@ -177,14 +230,40 @@ def test_the_stored_summary_reads_a_complete_fresh_sweep_and_writes_nothing(fake
     assert runner.stored_summary("fitted-q", "full", out=tmp_path / "none") is None
 
 
-def test_a_quick_measured_claim_reads_the_fresh_full_profile(fake, tmp_path, monkeypatch):
+def test_without_fresh_full_records_only_train_trains_the_quick_profile(fake, tmp_path,
+                                                                        monkeypatch):  # fmt: skip
     """Under the quick profile the committed full records, when complete and of the current
-    code, are the measurement of record; without them the quick profile is trained."""
+    code, are the measurement of record; without them the claim is not checkable here, unless
+    the profile allows training (``check --train``), which trains the quick profile."""
     calls, _ = fake
     monkeypatch.setenv("SIMLEMMA_RESULTS", str(tmp_path))
     runner.validate("fitted-q", "full", out=runner.default_out("fitted-q", "full"))
-    assert _measured._summary("fitted-q", "quick")["profile"] == "full"
+    ev = _measured.measured_evidence("fitted-q", PROFILES["quick"], lambda v: True)
+    assert ev.details["source_profile"] == "full" and ev.details["machines"]
     assert calls == ["r0", "r1"] and not runner.default_out("fitted-q", "quick").exists()
     shutil.rmtree(runner.default_out("fitted-q", "full"))
-    assert _measured._summary("fitted-q", "quick")["profile"] == "quick"
+    ev = _measured.measured_evidence("fitted-q", PROFILES["quick"], lambda v: True)
+    assert ev.details["reproduced"] is None and "no full-profile records" in ev.summary
+    assert not runner.default_out("fitted-q", "quick").exists() and calls == ["r0", "r1"]
+    train = dataclasses.replace(PROFILES["quick"], train=True)
+    ev = _measured.measured_evidence("fitted-q", train, lambda v: True)
+    assert ev.details["source_profile"] == "quick" and ev.details["trained"]
     assert len(list((runner.default_out("fitted-q", "quick") / "records").glob("*.json"))) == 2
+
+
+def test_a_stored_ledger_run_reads_the_records_again(tmp_path, monkeypatch):
+    """``--store`` keeps finished checks, but not those of measured claims: their records
+    change (a sweep finishes) while the ledger's code does not."""
+    out = _full_records(tmp_path, monkeypatch, "0123456789abcdef")
+    store = tmp_path / "store"
+    (first,) = run_ledger("full", only=["fitted-q-plain"], store=store).claims
+    assert first.status == Status.NOT_CHECKABLE.value
+    (out / runner.CODE_FILE).write_text(json.dumps({"fingerprint":
+                                                    runner.code_fingerprint("fitted-q")}))
+    summary = {"experiment": "fitted-q", "profile": "full", "seeds": 10, "runs": 1,
+               "verdicts": [{"claim": "FQI with the 'plain' deep target", "numbers": {},
+                             "verdict": base.REPRODUCED, "passed": True}]}  # fmt: skip
+    (out / "summary.json").write_text(json.dumps(summary))
+    (again,) = run_ledger("full", only=["fitted-q-plain"], store=store).claims
+    assert again.status == Status.REPRODUCED.value and again.ok
+    assert not list(store.glob("*.json"))

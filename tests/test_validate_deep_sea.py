@@ -156,6 +156,33 @@ def test_summarize_does_not_reproduce_when_dithering_solves():
     assert set(v.values()) == {NOT_REPRODUCED}
 
 
+def _optimists_solve(sizes, seeds=10):
+    """Records in which every optimist solves exactly ``sizes`` and dithering nothing."""
+    recs = []
+    for s in range(seeds):
+        for n in (8, 12, 30):
+            recs.append(_record("egreedy", n, s, None))
+            recs += [_record(name, n, s, 9 if n in sizes else None) for name in ds.TESTED]
+    return recs
+
+
+def test_claim_one_reads_only_the_sizes_beyond_small_n():
+    # every optimist solves N = 8 and nothing larger, dithering solves nothing: no lead at N >= 12
+    summary = ds.summarize(_optimists_solve({8}), "full")
+    claim1 = [v for v in summary["verdicts"] if "beats epsilon-greedy" in v["claim"]]
+    assert len(claim1) == len(ds.TESTED)
+    assert {v["verdict"] for v in claim1} == {NOT_REPRODUCED}
+    assert {v["numbers"]["sizes"] == [12, 30] for v in claim1} == {True}
+
+
+def test_claim_one_pools_the_large_sizes():
+    # solving N = 12 in every seed and N = 30 in none is a pooled score of 0.5 > 0
+    summary = ds.summarize(_optimists_solve({12}), "full")
+    claim1 = [v for v in summary["verdicts"] if "beats" in v["claim"]]
+    assert {v["verdict"] for v in claim1} == {REPRODUCED}
+    assert {v["numbers"]["score"] for v in claim1} == {0.5}
+
+
 def test_summarize_is_inconclusive_when_seeds_disagree():
     v = _by_claim(ds.summarize(_records(lambda s: s % 2 == 0, lambda s: s % 2 == 1), "full"))
     assert set(v.values()) == {INCONCLUSIVE}

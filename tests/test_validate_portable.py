@@ -9,8 +9,9 @@ be the same (issue "Verdicts with statistical power", item 4). A claim tested wi
 interval is inconclusive on one seed, so its point verdict is compared as well.
 
 The comparison costs two quick profiles per experiment (4.6 minutes for all five on 2 cores),
-so CI compares one experiment of each kind of training: fitted Q iteration (``fitted-q``), a
-novelty module under a fixed policy (``cfn-counts``) and the DQN (``deep-sea``);
+so CI compares two: a novelty module under a fixed policy (``cfn-counts``) and the DQN
+(``deep-sea``), whose MLP updates run on the same torch kernels as fitted Q iteration's
+(``fitted-q``, dropped from CI for time when the docs build joined the suite);
 ``SIMLEMMA_PORTABLE_ALL=1`` compares all five (on 2026-12-21 they agreed, 5 of 5)."""
 
 from __future__ import annotations
@@ -40,8 +41,8 @@ def _verdicts(name: str, out, portable: bool) -> list[tuple[str, str | None]]:
     return [(v["verdict"], v["numbers"].get("point_verdict")) for v in summary["verdicts"]]
 
 
-#: One experiment of each kind of training; all with ``SIMLEMMA_PORTABLE_ALL=1``.
-CI_EXPERIMENTS = ("cfn-counts", "fitted-q", "deep-sea")
+#: The experiments CI compares (module docstring); all with ``SIMLEMMA_PORTABLE_ALL=1``.
+CI_EXPERIMENTS = ("cfn-counts", "deep-sea")
 
 
 @pytest.mark.parametrize("name", names() if os.environ.get("SIMLEMMA_PORTABLE_ALL") == "1"

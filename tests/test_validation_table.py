@@ -1,18 +1,20 @@
-"""The README's validation table is computed from the committed full-profile summaries
-(simlemma_app.validation_table), so a regenerated profile that is not carried into the README,
-or a hand edit of the table, fails here."""
+"""The validation table of the docs site (``docs/results/validation.md``) is computed from the
+committed full-profile summaries (simlemma_app.validation_table), so a regenerated profile that
+is not carried into the page, or a hand edit of the table, fails here."""
 
 from __future__ import annotations
 
 from pathlib import Path
+
+import pytest
 
 from simlemma_app import validation_table as vt
 
 ROOT = Path(__file__).resolve().parents[1]
 
 
-def test_the_readme_table_is_the_rendering_of_the_committed_summaries():
-    text = (ROOT / "README.md").read_text()
+def test_the_page_table_is_the_rendering_of_the_committed_summaries():
+    text = (ROOT / vt.TARGET).read_text(encoding="utf-8")
     assert text.count(vt.START) == 1 and text.count(vt.END) == 1
     block = text[text.index(vt.START):text.index(vt.END) + len(vt.END)]
     summaries = vt.load_summaries(ROOT / "results")
@@ -20,7 +22,24 @@ def test_the_readme_table_is_the_rendering_of_the_committed_summaries():
     assert {"cfn-counts", "vmi-vs-bbe", "doie-coverage", "fitted-q"} <= {
         s["experiment"] for s in summaries}
     assert all(s["profile"] == "full" and s["seeds"] >= 10 for s in summaries)
-    assert block == vt.readme_block(ROOT / "results")
+    assert block == vt.block(ROOT / "results")
+
+
+def test_the_readme_no_longer_holds_the_table():
+    assert vt.START not in (ROOT / "README.md").read_text(encoding="utf-8")
+
+
+def test_write_replaces_only_the_block(tmp_path):
+    page = tmp_path / "page.md"
+    page.write_text(f"# head\n\n{vt.START}\n| stale |\n{vt.END}\n\ntail\n", encoding="utf-8")
+    assert vt.write(page, ROOT / "results") is True
+    text = page.read_text(encoding="utf-8")
+    assert text.startswith("# head\n\n") and text.endswith("\n\ntail\n")
+    assert vt.block(ROOT / "results") in text and "| stale |" not in text
+    assert vt.write(page, ROOT / "results") is False  # already up to date
+    (tmp_path / "twice.md").write_text(text + vt.START, encoding="utf-8")
+    with pytest.raises(ValueError, match="markers"):
+        vt.write(tmp_path / "twice.md", ROOT / "results")
 
 
 def test_a_measurement_shows_the_interval_the_estimate_or_the_worst_case():

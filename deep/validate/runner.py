@@ -5,6 +5,8 @@ Layout of ``out`` (default ``results/validate/<name>/<profile>``)::
 
     records/<id>.json     one per configuration and seed (resumable)
     code.json             the fingerprint of the code that produced the records
+    machine.json          the machine(s) that trained them (:func:`machine`; absent in
+                          directories written before it was stored)
     summary.json          every measured quantity and every verdict, with the claim it tests
     <name>.csv            the experiment's flat rows
 
@@ -14,7 +16,11 @@ imports within ``tabular`` and ``deep`` (:func:`code_files`: the static import c
 imports inside functions included), and ``code.json`` stores it beside the records. When the
 stored fingerprint differs from the code's (or is missing, beside existing records),
 :func:`validate` removes the records and trains again; :func:`stale_records` says so without
-touching anything (the ledger's measured claims use it for the committed full profile).
+touching anything.
+
+:func:`read_summary` is the read path of the ledger's measured claims: it reads the stored
+``summary.json`` beside fresh records (JSON and a hash of source files, nothing else: no
+torch, no experiment module, no training), or says in one sentence why it cannot.
 """
 
 from __future__ import annotations
@@ -25,6 +31,8 @@ import hashlib
 import io
 import json
 import os
+import platform
+import sys
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -41,11 +49,14 @@ from tabular.sweep import (
 from . import EXPERIMENT_MODULES
 from .base import PROFILES, get
 
-__all__ = ["ValidationResult", "Staleness", "code_files", "code_fingerprint", "default_out",
-           "stale_records", "stored_summary", "validate", "rows_csv", "CODE_FILE"]  # fmt: skip
+__all__ = ["ValidationResult", "Staleness", "StoredSummary", "code_files", "code_fingerprint",
+           "default_out", "machine", "machine_text", "read_summary", "stale_records",
+           "stored_summary", "validate", "rows_csv", "CODE_FILE", "MACHINE_FILE"]  # fmt: skip
 
 #: The file beside ``records/`` holding the fingerprint of the code that produced them.
 CODE_FILE = "code.json"
+#: The file beside ``records/`` naming the machine(s) that trained them (:func:`machine`).
+MACHINE_FILE = "machine.json"
 #: The packages whose sources an experiment's records depend on (the layers below the ledger).
 CODE_PACKAGES = ("tabular", "deep")
 _ROOT = Path(__file__).resolve().parents[2]
@@ -82,9 +93,22 @@ def _module_path(module: str) -> Path | None:
     return None
 
 
+#: Parsed imports by (path, module, modification time, size): the ledger's measured checks
+#: fingerprint the same files many times in one process; an edited file is parsed again.
+_IMPORTS_CACHE: dict[tuple[str, str, int, int], list[str]] = {}
+
+
 def _imports(path: Path, module: str) -> list[str]:
     """Every module an ``import`` in ``path`` (module ``module``) may load, relative ones
     resolved; ``from a import b`` gives ``a`` and ``a.b`` (``b`` may be a submodule)."""
+    st = path.stat()
+    key = (str(path), module, st.st_mtime_ns, st.st_size)
+    if key not in _IMPORTS_CACHE:
+        _IMPORTS_CACHE[key] = _parse_imports(path, module)
+    return list(_IMPORTS_CACHE[key])
+
+
+def _parse_imports(path: Path, module: str) -> list[str]:
     package = module if path.name == "__init__.py" else module.rpartition(".")[0]
     out: list[str] = []
     for node in ast.walk(ast.parse(path.read_text(), filename=str(path))):
@@ -185,6 +209,129 @@ def stale_records(name: str, out: str | os.PathLike[str]) -> Staleness | None:
     if n == 0 or stored == current:
         return None
     return Staleness(stored, current, n)
+
+
+def _cpu_model() -> str:
+    """The CPU's model name (``/proc/cpuinfo`` on Linux), else :func:`platform.processor`."""
+    try:
+        for line in Path("/proc/cpuinfo").read_text().splitlines():
+            if line.lower().startswith("model name"):
+                return line.split(":", 1)[1].strip()
+    except OSError:
+        pass
+    return platform.processor() or platform.machine() or "unknown CPU"
+
+
+def machine(backend: str = "loky") -> dict[str, Any]:
+    """What produced records here: operating system, CPU, core count, Python and torch
+    versions, and the sweep's backend (with ``"dask"`` the records were trained on the
+    cluster's workers, which this does not describe). No host name, user or path."""
+    torch = sys.modules.get("torch")
+    return {"system": f"{platform.system()} {platform.release()}", "cpu": _cpu_model(),
+            "cpus": os.cpu_count(), "python": platform.python_version(),
+            "torch": getattr(torch, "__version__", None), "backend": backend}  # fmt: skip
+
+
+def machine_text(m: dict[str, Any]) -> str:
+    """One phrase for :func:`machine`'s dict: ``Linux 6.8, AMD EPYC 7B13 (4 CPUs), Python
+    3.12.3, torch 2.13.0``."""
+    text = (f"{m.get('system', '?')}, {m.get('cpu', '?')} ({m.get('cpus', '?')} CPUs), "
+            f"Python {m.get('python', '?')}")  # fmt: skip
+    if m.get("torch"):
+        text += f", torch {m['torch']}"
+    if m.get("backend") == "dask":
+        text += " (dask client; records trained on the cluster's workers)"
+    return text
+
+
+def _machines(out: Path) -> list[dict[str, Any]] | None:
+    """The machines stored in ``out / MACHINE_FILE`` (``None``: none stored, or unreadable)."""
+    try:
+        data = json.loads((out / MACHINE_FILE).read_text())
+    except (OSError, ValueError):
+        return None
+    found = data.get("machines") if isinstance(data, dict) else None
+    return found if isinstance(found, list) and all(isinstance(m, dict) for m in found) \
+        else None
+
+
+def _note_machine(out: Path, fingerprint: str, backend: str, fresh: bool) -> None:
+    """Add this machine to ``out / MACHINE_FILE`` (start a new list when ``fresh``: every
+    record there was trained now); unchanged when already listed."""
+    here = machine(backend)
+    known = [] if fresh else (_machines(out) or [])
+    if here in known and not fresh:
+        return
+    write_atomic(out / MACHINE_FILE, canonical_json(
+        {"fingerprint": fingerprint, "machines": [*known, here]}))  # fmt: skip
+
+
+@dataclass(frozen=True)
+class StoredSummary:
+    """What :func:`read_summary` found in ``out``: the stored summary (``None`` when it cannot
+    be used, ``reason`` then says why in one sentence), the current code fingerprint, the
+    machines that trained the records (``None``: not stored) and how many records there are."""
+
+    name: str
+    profile: str
+    out: Path
+    summary: dict[str, Any] | None
+    fingerprint: str
+    machines: list[dict[str, Any]] | None
+    records: int
+    reason: str | None = None
+
+    def machines_text(self) -> str:
+        """The machines as one phrase (``"machine not recorded"`` for older directories)."""
+        if not self.machines:
+            return "machine not recorded"
+        return "; ".join(machine_text(m) for m in self.machines)
+
+
+def read_summary(name: str, profile: str = "full",
+                 out: str | os.PathLike[str] | None = None) -> StoredSummary:  # fmt: skip
+    """The stored ``summary.json`` of experiment ``name`` under ``profile`` in ``out``
+    (default :func:`default_out`), usable when its records were produced by the current
+    code (:func:`stale_records`, with a stored fingerprint) and it summarizes all of them
+    (its ``runs`` is the number of records, its experiment and profile are these).
+
+    Reads JSON and hashes source files only: it imports no torch and no experiment module,
+    trains nothing and writes nothing. (:func:`stored_summary` recomputes the summary from
+    the records instead; ``tests/test_committed_outputs.py`` checks that the committed
+    summaries are that recomputation.)"""
+    if name not in EXPERIMENT_MODULES:
+        raise ValueError(f"experiment name = {name!r} is not one of {sorted(EXPERIMENT_MODULES)}")
+    if profile not in PROFILES:
+        raise ValueError(f"profile = {profile!r} is not one of {list(PROFILES)}")
+    out_dir = Path(out) if out is not None else default_out(name, profile)
+    current = code_fingerprint(name)
+    n = len(list((out_dir / "records").glob("*.json"))) if (out_dir / "records").is_dir() else 0
+    flag = "" if profile == "quick" else f" --profile {profile}"
+    run = f"`simlemma validate {name}{flag}`"
+
+    def unusable(why: str) -> StoredSummary:
+        return StoredSummary(name, profile, out_dir, None, current, _machines(out_dir), n, why)
+
+    if n == 0:
+        return unusable(f"no {profile}-profile records of {name} in {out_dir}: {run} trains "
+                        "them")  # fmt: skip
+    stale = stale_records(name, out_dir)
+    if stale is not None:
+        return unusable(f"{stale.describe(name, profile)} (in {out_dir})")
+    try:
+        summary = json.loads((out_dir / "summary.json").read_text())
+    except (OSError, ValueError) as exc:
+        return unusable(f"the {n} records of {name} in {out_dir} have no readable summary.json "
+                        f"({type(exc).__name__}): the sweep did not finish; {run} completes "
+                        "it")  # fmt: skip
+    if not isinstance(summary, dict) or summary.get("experiment") != name or \
+            summary.get("profile") != profile or summary.get("runs") != n or \
+            not isinstance(summary.get("verdicts"), list):
+        runs = summary.get("runs") if isinstance(summary, dict) else None
+        return unusable(f"{out_dir}/summary.json does not summarize the {n} {profile}-profile "
+                        f"records of {name} there (it reports {runs!r} runs): {run} "
+                        "rewrites it")  # fmt: skip
+    return StoredSummary(name, profile, out_dir, summary, current, _machines(out_dir), n)
 
 
 def _code_record(name: str) -> str:
@@ -300,6 +447,8 @@ def validate(
         raise
     summary = _summary_of(exp, profile, seeds, outcome.records)
     if out_dir is not None:
+        if outcome.ran:  # records trained here: say on what (the fingerprint is not keyed by it)
+            _note_machine(out_dir, code_fingerprint(name), backend, fresh=outcome.loaded == 0)
         write_atomic(out_dir / "summary.json", canonical_json(summary))
         write_atomic(out_dir / f"{exp.name}.csv", rows_csv(exp.rows(outcome.records)))
     return ValidationResult(summary=summary, records=outcome.records, ran=outcome.ran,

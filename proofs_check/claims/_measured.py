@@ -1,23 +1,21 @@
 """Shared by the measured claims (the experimental statements of chapters 3, 5 and 6): their
-evidence comes from the verdicts of a validation experiment (:mod:`deep.validate`), computed
-from its records under the ledger's profile (``quick`` or ``full``).
+evidence comes from the verdicts of a validation experiment (:mod:`deep.validate`).
 
-The records live in the experiment's default directory (``$SIMLEMMA_RESULTS/validate/<name>/
-<profile>``, ``results/`` by default): a later ``simlemma check`` loads them instead of
-training again, and a killed one resumes. Under the quick profile a claim reads the committed
-full profile (10 seeds) when all its records are there and were produced by the current code
-(:func:`deep.validate.runner.stored_summary`: read only): that is the measurement of record,
-and the quick profile's one-seed runs, whose tested claims can only be inconclusive, are
-trained only when it is missing or stale. Several checks of one experiment share one
-computation: the first takes a lock on the directory, the others wait and load its records.
-Without torch, a measured claim is "not checkable here".
+**The measurement of record** is the committed full profile of the experiment (10 seeds,
+``$SIMLEMMA_RESULTS/validate/<name>/full``, ``results/`` by default), under either ledger
+profile. A claim reads its stored ``summary.json`` through
+:func:`deep.validate.runner.read_summary`: JSON and a hash of the training code's source
+files, nothing else, so it needs no torch, no bsuite and no training, and gives the same
+status on every machine. It is used only when the records beside it were produced by the
+current code (:func:`deep.validate.runner.code_fingerprint`) and it summarizes all of them.
 
-Records are keyed by the training code too (:func:`deep.validate.runner.code_fingerprint`).
-The quick profile's records (git-ignored) are recomputed when the code changed. The full
-profile's records are committed: a ``simlemma check`` never rewrites them, so when they were
-produced by other code the claim is "not checkable here", with evidence that says which code
-produced them, which code is current, and the command that refreshes them; it neither
-retrains nor reuses them.
+When they are missing or stale the claim is "not checkable here", and its evidence says why
+(which code produced the records, which code is current) and what refreshes them: ``simlemma
+validate <name> --profile full``, or ``simlemma check --train`` (:attr:`Profile.train`), which
+trains the ledger's profile of the experiment into its default directory (the quick profile's
+records are git-ignored; several checks of one experiment share one computation: the first
+takes a lock on the directory, the others wait and load its records). Without ``--train``
+nothing is ever trained or written.
 """
 
 from __future__ import annotations
@@ -32,7 +30,10 @@ from typing import Any
 
 from ..ledger import Evidence, Profile
 
-__all__ = ["measured_evidence"]
+__all__ = ["measured_evidence", "TRAIN_HINT"]
+
+#: What a claim whose records cannot be used suggests besides ``simlemma validate``.
+TRAIN_HINT = "or `simlemma check --train` (needs torch) trains them here"
 
 
 @contextmanager
@@ -46,34 +47,21 @@ def _locked(directory: Path):
             fcntl.flock(f, fcntl.LOCK_UN)
 
 
-#: Profiles whose records are computed by the ledger when missing or produced by other code
-#: (git-ignored); the records of the others are committed and only read.
-RECOMPUTED_PROFILES = ("quick",)
+def _trained(experiment: str, profile: str) -> dict[str, Any]:
+    """Train (or load, when fresh) ``profile``'s records of ``experiment`` into its default
+    directory and return their summary (only under :attr:`Profile.train`)."""
+    from deep.validate.runner import default_out, validate
 
-
-def _summary(experiment: str, profile: str) -> dict[str, Any]:
-    """The summary the claim reads: under a recomputed profile, the committed full profile's
-    when its records are complete and were produced by the current code (the measurement of
-    record, 10 seeds; read, never rewritten), else the profile's own, trained if needed."""
-    from deep.validate.runner import default_out, stored_summary, validate
-
-    if profile in RECOMPUTED_PROFILES:
-        of_record = stored_summary(experiment, "full")
-        if of_record is not None:
-            return of_record
     out = default_out(experiment, profile)
     with _locked(out):  # two local workers: the runs are independent, one torch thread each
         return validate(experiment, profile, out=out, jobs=min(2, os.cpu_count() or 1)).summary
 
 
-def _stale(experiment: str, profile: str) -> str | None:
-    """What is stale about the stored records of a committed profile (``None``: nothing)."""
-    if profile in RECOMPUTED_PROFILES:
-        return None
-    from deep.validate.runner import default_out, stale_records
-
-    stale = stale_records(experiment, default_out(experiment, profile))
-    return None if stale is None else stale.describe(experiment, profile)
+def _unmeasured(experiment: str, why: str, **details: Any) -> Evidence:
+    """Evidence of a claim that is not checkable here, saying why."""
+    return Evidence(kind="measurement", passed=True, summary=f"not measured: {why}",
+                    details={"reproduced": None, "experiment": experiment, "reason": why,
+                             **details})  # fmt: skip
 
 
 def measured_evidence(
@@ -83,21 +71,35 @@ def measured_evidence(
     bool): ``details["verdict"]`` is their combined verdict (:func:`deep.validate.base.combine`)
     and ``details["reproduced"]`` whether it is "reproduced" (``None`` when the experiment
     cannot run here)."""
-    if importlib.util.find_spec("torch") is None:
-        return Evidence(kind="measurement", passed=True,
-                        summary="needs torch (pip install -e '.[deep]'): not measured here",
-                        details={"reproduced": None, "experiment": experiment})  # fmt: skip
-    stale = _stale(experiment, profile.name)
-    if stale is not None:  # committed records of other code: neither retrain nor reuse them
-        return Evidence(kind="measurement", passed=True, summary=f"not measured: {stale}",
-                        details={"reproduced": None, "experiment": experiment,
-                                 "profile": profile.name, "stale": stale})  # fmt: skip
-    summary = _summary(experiment, profile.name)
+    from deep.validate.runner import read_summary
+
+    stored = read_summary(experiment, "full")
+    source = {"source": str(stored.out), "source_profile": "full",
+              "fingerprint": stored.fingerprint, "machines": stored.machines}
+    summary = stored.summary
+    if summary is None and not profile.train:
+        return _unmeasured(experiment, f"{stored.reason}; {TRAIN_HINT}", profile=profile.name,
+                           stale=stored.reason, **source)  # fmt: skip
+    if summary is None:
+        from deep.validate import missing
+
+        lacks = "torch" if importlib.util.find_spec("torch") is None else None
+        hint = ("needs torch: pip install -e '.[deep]'" if lacks else missing(experiment))
+        if hint is not None:
+            return _unmeasured(experiment, f"{stored.reason}; training here {hint}",
+                               profile=profile.name, **source)  # fmt: skip
+        from deep.validate.runner import code_fingerprint, default_out
+
+        summary = _trained(experiment, profile.name)
+        source = {"source": str(default_out(experiment, profile.name)),
+                  "source_profile": profile.name, "fingerprint": code_fingerprint(experiment),
+                  "machines": None, "trained": True}  # fmt: skip
     chosen = [v for v in summary["verdicts"] if select(v)]
     if not chosen:
         return Evidence(kind="measurement", passed=False,
                         summary=f"no verdict of {experiment} matches this claim",
-                        details={"reproduced": False, "experiment": experiment})  # fmt: skip
+                        details={"reproduced": False, "experiment": experiment,
+                                 **source})  # fmt: skip
     from deep.validate.base import REPRODUCED, combine
 
     verdict = combine([v["verdict"] for v in chosen])
@@ -119,9 +121,11 @@ def measured_evidence(
         return f"{k} {fmt(x)}"
 
     # per-seed values stay in summary.json: the evidence line gives what decided the verdict
+    # several verdicts decide the claim: each is named by its own claim
+    label = (lambda v: f"[{v['claim']}] ") if len(chosen) > 1 else (lambda v: "")
     text = "; ".join(
-        f"{v['verdict']}: " + ", ".join(item(k, x) for k, x in v["numbers"].items()
-                                        if not k.endswith("_per_seed"))
+        label(v) + f"{v['verdict']}: " + ", ".join(item(k, x) for k, x in v["numbers"].items()
+                                                   if not k.endswith("_per_seed"))
         for v in chosen
     )
     return Evidence(
@@ -131,5 +135,5 @@ def measured_evidence(
         + text,
         instances=summary["runs"],
         details={"reproduced": reproduced, "verdict": verdict, "experiment": experiment,
-                 "profile": summary["profile"], "verdicts": chosen},
+                 "profile": summary["profile"], "verdicts": chosen, **source},
     )  # fmt: skip

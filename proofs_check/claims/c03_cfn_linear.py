@@ -161,7 +161,7 @@ def linear_cfn_one_hot_recovers_counts(profile: Profile) -> Evidence:
 
 @check("sec-A.2")
 def linear_cfn_printed_derivation(profile: Profile) -> Evidence:
-    """General full-rank S: the SVD form; the printed transposes; E[|f|]^2 vs E[f^2]."""
+    """General full-rank S: the SVD form; the printed transposes; ``E[|f|]^2`` vs ``E[f^2]``."""
     rng = np.random.default_rng(profile.rng_seed("sec-A.2", "svd"))
     worst = 0.0
     for _ in range(profile.instances // 4):

@@ -55,7 +55,7 @@ def printed_eq_4_8(p: np.ndarray, p_hat: np.ndarray) -> list[float]:
 
 @check("eq-4.8")
 def overlap_identity_symbolic(profile: Profile) -> Evidence:
-    """min(a, b) = (a + b - |a - b|) / 2 summed over a distribution gives Eq. 4.8."""
+    """``min(a, b) = (a + b - |a - b|) / 2`` summed over a distribution gives Eq. 4.8."""
     a, b = sp.symbols("a b", nonnegative=True)
     residual = sp.simplify((sp.Min(a, b) - (a + b - sp.Abs(a - b)) / 2).rewrite(sp.Piecewise))
     return Evidence(

@@ -25,7 +25,7 @@ def _abs(x):
 
 @cache
 def beyond_thm_2() -> Proof:
-    """sup |V - V_hat| = min(Eq. 4.13, V_MAX) under Theorem 2's premises, every eps_R."""
+    """``sup |V - V_hat| = min(Eq. 4.13, V_MAX)`` under Theorem 2's premises, every eps_R."""
     d, v0, w0, V, W = z3.Reals("d v0 w0 V W")
     var = {"d": "V_s - V_hat_s", "v0": "V_s", "w0": "V_hat_s", "V": "V(s) of the one-state "
            "witness", "W": "V_hat(s) of the one-state witness", "gamma": "discount",
@@ -131,7 +131,7 @@ def beyond_options() -> Proof:
 
 @cache
 def beyond_small_s() -> Proof:
-    """One state: sup |V - V_hat| = eps_R/(1-gamma), below Eq. 4.11 when gamma > 0, eps_T > 0
+    """One state: ``sup |V - V_hat| = eps_R/(1-gamma)``, below Eq. 4.11 when gamma > 0, eps_T > 0
     and eps_R < 1, equal to it at gamma = 0."""
     V, W, rr, rh, Hh = z3.Reals("V W r rh H")
     var = {"V": "V(s)", "W": "V_hat(s)", "r": "R(s)", "rh": "R_hat(s)", "gamma": "discount",

@@ -153,8 +153,9 @@ def options_bound() -> Proof:
 @cache
 def options_witness() -> Proof:
     """B.3.1: true options move to every other state with discounted probability
-    gamma/(|S|-1) and reward R_MAX; the estimate uses gamma/(|S|-1) - eps_T and R_MAX - eps_R.
-    A valid pair exactly when (|S| - 1) eps_T <= gamma, with the printed bound as its gap."""
+    ``gamma/(|S|-1)`` and reward R_MAX; the estimate uses ``gamma/(|S|-1) - eps_T`` and
+    ``R_MAX - eps_R``. A valid pair exactly when ``(|S| - 1) eps_T <= gamma``, with the printed
+    bound as its gap."""
     v, u = z3.Reals("v u")
     dom = (*_dom()[:3], domain(n >= 2, "|S| >= 2"))
     V = {**_V, "v": "V_s (the same at every s, by symmetry)", "u": "V_hat_s"}

@@ -8,26 +8,26 @@ measured while other jobs ran is not the same measurement as one on an idle mach
 
 Cases:
 
-  dense      the optimistic backup over every (s, a) of a random dense model (Dirichlet(1)
-             rows, V ~ U(0, 10), eps_t ~ U(0, 2)) through tabular.optimistic_expectation, with
-             all numba threads, with one thread, and in pure numpy; against the plain backup
-             np.einsum('sat,t->sa', P, V), which reads P once: the floor no backup can beat.
-             Per-row LPs (HiGHS, cvxpy) are timed on a subset of rows and extrapolated.
-  sparse     the same on a CSR model with S = 100,000, A = 4 and ten successors per row,
-             against the plain sparse product P @ V.
-  planning   one warm-started MBIE plan on RiverSwim (the agents' replanning step) against a
-             plain value-iteration plan of the same model, tolerance and start, both through
-             the package's public functions.
-  explore    the command 'simlemma explore --env riverswim --agents <all six> --steps 5000
-             --seeds 20 --jobs 2' (wall time, and MBIE's time per step against Q-learning's).
-  solve      tabular.solve against pymdptoolbox, both to the same certified sup-norm error.
-  commands   'simlemma check' (quick profile) and 'simlemma figures', wall time.
-  threads    the measured serial/parallel break-even of the compiled kernels.
-  deep       the deep-RL layer on one torch thread: plain DQN, DQN + CFN and stable-
-             baselines3's DQN in steps per second, beside the bare torch networks of one
-             4-step cycle (the ceiling of the CFN/plain ratio), the knownness query against
-             10,000 points, the peak memory of a 100,000-step run
-             (simlemma_app/commands/bench_deep.py).
+* ``dense``: the optimistic backup over every (s, a) of a random dense model (Dirichlet(1)
+  rows, V ~ U(0, 10), eps_t ~ U(0, 2)) through tabular.optimistic_expectation, with
+  all numba threads, with one thread, and in pure numpy; against the plain backup
+  np.einsum('sat,t->sa', P, V), which reads P once: the floor no backup can beat.
+  Per-row LPs (HiGHS, cvxpy) are timed on a subset of rows and extrapolated.
+* ``sparse``: the same on a CSR model with S = 100,000, A = 4 and ten successors per row,
+  against the plain sparse product P @ V.
+* ``planning``: one warm-started MBIE plan on RiverSwim (the agents' replanning step) against a
+  plain value-iteration plan of the same model, tolerance and start, both through
+  the package's public functions.
+* ``explore``: the command 'simlemma explore --env riverswim --agents <all six> --steps 5000
+  --seeds 20 --jobs 2' (wall time, and MBIE's time per step against Q-learning's).
+* ``solve``: tabular.solve against pymdptoolbox, both to the same certified sup-norm error.
+* ``commands``: 'simlemma check' (quick profile) and 'simlemma figures', wall time.
+* ``threads``: the measured serial/parallel break-even of the compiled kernels.
+* ``deep``: the deep-RL layer on one torch thread: plain DQN, DQN + CFN and stable-
+  baselines3's DQN in steps per second, beside the bare torch networks of one
+  4-step cycle (the ceiling of the CFN/plain ratio), the knownness query against
+  10,000 points, the peak memory of a 100,000-step run
+  (simlemma_app/commands/bench_deep.py).
 
 --quick runs every case at a small size (a smoke test for CI; its targets are marked as not
 at the target size). The numbers are measurements for the record, never assertions.

@@ -4,9 +4,11 @@ from __future__ import annotations
 
 import argparse
 import json
+from dataclasses import replace
 from pathlib import Path
 
-#: The full report (the committed one); only a run of every claim writes it by default.
+#: The committed full report: ``check`` compares a run of every claim with it and never writes
+#: it unless ``--report`` names it (``simlemma paper`` regenerates it with report.md/.tex).
 DEFAULT_REPORT = "paper/claims.md"
 
 
@@ -20,24 +22,42 @@ def register(sub: argparse._SubParsersAction) -> None:
         "basis: 'proved' when a proof chain of the claim, and every proof it cites, was "
         "discharged step by step; 'tested' otherwise (a tested claim reads 'holds (tested)', "
         "never a bare 'holds'). "
-        "Prints a table (id, thesis reference, status, basis, evidence), a summary line and the "
-        "coverage of the thesis's numbered equations by the whole ledger (an entry covers the "
-        "equations its reference cites; definitions have entries with the status "
+        "Prints a table (id, thesis reference, status, basis, evidence; no cell is cut), "
+        "one line per reason a claim is not checkable here, one line saying where the measured "
+        "evidence came from (records, profile, code fingerprint, machine), a summary line and "
+        "the coverage of the thesis's numbered equations by the whole ledger (an entry covers "
+        "the equations its reference cites; definitions have entries with the status "
         "'definition', whose checks compare the implementing code with the printed formula), "
-        "writes "
-        "paper/claims.md and the proof certificates paper/proofs/<proof>/<step>.smt2 "
-        "(generated; --verify-proofs re-runs them), and exits 1 when a claim does not earn its "
-        "recorded "
-        "status. worst=R is the largest measured/claimed ratio over the instances tried "
+        "and exits 1 when a claim does not earn its recorded status. "
+        "Measured claims read the committed full-profile validation records "
+        "(results/validate/<experiment>/full/summary.json, 10 seeds) when the code that "
+        "trained them is the current code: no torch and no training needed. Otherwise they are "
+        "'not checkable here', with the reason; --train trains them instead (needs torch). "
+        "Files: by default check writes nothing (with --profile full it keeps finished checks "
+        "under results/ledger/, git-ignored); a run of every claim of the quick profile says "
+        "whether the committed paper/claims.md agrees with it, byte for byte. --report FILE "
+        "writes the report there, and the proof certificates beside it (FILE's "
+        "directory/proofs/<proof>/<step>.smt2; --verify-proofs re-runs them); `simlemma "
+        "paper` regenerates the committed paper/ as a whole. "
+        "worst=R is the largest measured/claimed ratio over the instances tried "
         "(<= 1 for a bound that holds, 1 when attained).",
     )
     p.add_argument(
         "--profile",
         choices=("quick", "full"),
         default="quick",
-        help="quick (default): about 20-25 s on two cores once the validation records are "
-        "stored (the first run trains them, 4-5 minutes); full: many more instances, about "
-        "3 min with --jobs 2",
+        help="quick (default): about a minute with --jobs 2 on two cores (measured claims "
+        "read stored records, nothing is trained); full: many more instances, about 3 min "
+        "with --jobs 2",
+    )
+    p.add_argument(
+        "--train",
+        action="store_true",
+        help="a measured claim whose committed full-profile records are missing or were "
+        "produced by other code trains its experiment under this --profile instead of being "
+        "'not checkable here' (needs torch: pip install -e '.[deep]'; deep-sea also bsuite, "
+        "'.[validate]'); records go to results/validate/<experiment>/<profile> (the quick "
+        "profile's are git-ignored; --profile full rewrites the committed ones)",
     )
     p.add_argument("--only", help="comma-separated claim ids (see --list)")
     p.add_argument("--list", action="store_true", help="list every claim id and its thesis "
@@ -57,10 +77,13 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--json", metavar="FILE", help="also write the full results as JSON")
     p.add_argument(
         "--report",
-        help="where to write the generated report (default paper/claims.md; with --only, no "
-        "report unless this is given: a subset never overwrites the full report)",
+        metavar="FILE",
+        help="write the generated report (claims.md) to FILE, and the proof certificates "
+        "beside it unless --no-proofs (default: no report is written; a run of every claim "
+        "compares itself with the committed paper/claims.md instead)",
     )
-    p.add_argument("--no-report", action="store_true", help="do not write the report")
+    p.add_argument("--no-report", action="store_true",
+                   help="neither write a report nor compare with paper/claims.md")
     p.add_argument(
         "--store",
         metavar="DIR",
@@ -73,8 +96,8 @@ def register(sub: argparse._SubParsersAction) -> None:
         "--proofs",
         metavar="DIR",
         help="where to write the proof certificates (one SMT-LIB 2 or sympy file per step of "
-        "every proof chain run, and MANIFEST.json; default: proofs/ beside the report, "
-        "paper/proofs, written with the report)",
+        "every proof chain run, and MANIFEST.json; default: proofs/ beside --report FILE, "
+        "none without it)",
     )
     p.add_argument("--no-proofs", action="store_true", help="do not write proof certificates")
     p.add_argument(
@@ -110,9 +133,34 @@ def _verify(directory: str) -> int:
     return 1 if bad else 0
 
 
+def _compare(res, path: str) -> str:
+    """One line: whether ``path`` (the committed report) is byte for byte this run's report."""
+    from proofs_check.report import claims_markdown
+
+    try:
+        committed = Path(path).read_bytes()
+    except OSError:
+        return f"{path} is not there: `simlemma paper` (or --report {path}) writes it"
+    now = claims_markdown(res).encode()
+    if committed == now:
+        return f"{path} is this run's report, byte for byte (left untouched)"
+    old, new = committed.decode(errors="replace").splitlines(), now.decode().splitlines()
+    first = next((i for i, (a, b) in enumerate(zip(old, new, strict=False)) if a != b),
+                 min(len(old), len(new)))  # fmt: skip
+    return (f"{path} differs from this run's report (first at line {first + 1}): left "
+            f"untouched; `simlemma paper` regenerates it (or --report {path})")
+
+
 def run(args: argparse.Namespace) -> int:
     from proofs_check.ledger import PROFILES, REGISTRY, all_claims
-    from proofs_check.report import coverage_line, summary_line, table, write_claims_md
+    from proofs_check.report import (
+        coverage_line,
+        measured_source_line,
+        summary_line,
+        table,
+        unchecked_lines,
+        write_claims_md,
+    )
     from proofs_check.runner import default_store, run_ledger
     from tabular.sweep import write_atomic
 
@@ -140,16 +188,22 @@ def run(args: argparse.Namespace) -> int:
         raise UsageError("--scheduler goes with --backend dask")
     if args.store and args.no_store:
         raise UsageError("--store and --no-store exclude each other")
+    if args.train:
+        import importlib.util
+
+        if importlib.util.find_spec("torch") is None:
+            raise UsageError("--train needs torch, the deep extra: pip install -e '.[deep]'")
+    profile = replace(PROFILES[args.profile], train=args.train)
     store = None
     if args.store:
         store = Path(args.store)
     elif args.profile == "full" and not args.no_store:
-        store = default_store(PROFILES["full"])
+        store = default_store(profile)
     if args.report and args.no_report:
         raise UsageError("--report and --no-report exclude each other")
-    # A subset (--only) writes a report, and certificates beside it, only where --report says:
-    # the committed full report and its certificates are never rewritten by a partial run.
-    report = args.report or (None if only or args.no_report else DEFAULT_REPORT)
+    # A report, and certificates beside it, are written only where --report says: a check
+    # never rewrites the committed paper/ (a fresh clone's `git status` stays clean).
+    report = args.report
     # Every path is checked before the ledger runs, so a bad one costs nothing.
     if args.json:
         output_file(args.json, "--json")
@@ -182,13 +236,13 @@ def run(args: argparse.Namespace) -> int:
             else Client(n_workers=args.jobs, threads_per_worker=1, dashboard_address=None)
         )
         try:
-            res = run_ledger(args.profile, only=only, jobs=args.jobs, backend="dask",
+            res = run_ledger(profile, only=only, jobs=args.jobs, backend="dask",
                              store=store)  # fmt: skip
         finally:
             client.close()
     else:
         res = run_ledger(
-            args.profile,
+            profile,
             only=only,
             jobs=args.jobs,
             backend=args.backend,
@@ -196,6 +250,10 @@ def run(args: argparse.Namespace) -> int:
             store=store,
         )
     print(table(res))
+    for line in unchecked_lines(res):
+        print(line)
+    if measured_source_line(res):
+        print(measured_source_line(res))
     print(summary_line(res))
     if coverage_line(res):
         print(coverage_line(res))
@@ -204,6 +262,8 @@ def run(args: argparse.Namespace) -> int:
     elif only and not args.no_report:
         print(f"--only checked {len(only)} of {len(REGISTRY)} claims: {DEFAULT_REPORT} is left "
               "as it is (--report FILE writes this subset's report)")
+    elif not args.no_report:
+        print(_compare(res, DEFAULT_REPORT))
     if proofs_dir is not None:
         from proofs_check.proofs.export import export
 

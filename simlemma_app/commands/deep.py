@@ -25,7 +25,13 @@ rules (the target of every update; thesis Eq. 2.5, 2.7, 5.1-5.3, 6.4-6.5):
 novelty modules: cfn (coin-flip network, ch. 3), rnd (random network distillation),
 counts (discretised counts, OPIQ), exact-counts (one-hot inputs), knownness (ch. 5 cover).
 environments: visual-gridworld, point-maze, riverswim, sixarms, combolock, gridworld,
-mountaincar.
+mountaincar; or any registered gymnasium id with Discrete actions and Box observations:
+CartPole-v1, simlemma/VisualGridworld-v0 (and the package's other simlemma/ ids),
+MiniGrid-Empty-5x5-v0 (with minigrid installed: pip install -e ".[minigrid]"; seen through
+its flattened 7x7x3 image), module:id. Only the package's own environments know their V_MAX:
+on any other gymnasium id, rules vmi and doie and --clip need --v-max. CartPole gets
+short-run defaults (a 120-84 network, lr 1e-3, learning from step 500, epsilon over half the
+steps; deep.gym_ids.PRESETS).
 
 The record (config, per-episode returns, losses, the largest max_a Q / V_MAX seen, bonus
 statistics) is written atomically to OUT/<env>__<rule>__<novelty>__kappa<K>__seed<S>.json;
@@ -78,15 +84,19 @@ def cmd_run(args: argparse.Namespace) -> int:
     if importlib.util.find_spec("torch") is None:
         raise UsageError('needs torch: pip install -e ".[deep]" (the CPU wheel torch==2.13.0)')
     from deep.dqn import DQNConfig, check_config
-    from deep.run import run
 
     if args.agent != "dqn":
         raise UsageError(f"--agent {args.agent!r}: the only agent is 'dqn'")
+    from deep.envs import make_env
+    from deep.gym_ids import available, check_v_max, is_builtin, preset
+
     kw: dict[str, Any] = dict(
         env=args.env, rule=args.rule, novelty=args.novelty, kappa=args.kappa, clip=args.clip,
         vmi_terminal=args.vmi_terminal, steps=args.steps, seed=args.seed,
-        double=not args.no_double,
+        double=not args.no_double, v_max=args.v_max,
     )  # fmt: skip
+    presets = preset(args.env, args.steps)
+    kw.update(presets)  # the options given explicitly go on top
     for name in ("gamma", "learning_starts", "batch_size", "buffer_size"):
         value = getattr(args, name)
         if value is not None:
@@ -97,10 +107,23 @@ def cmd_run(args: argparse.Namespace) -> int:
         kw["novelty_kwargs"] = dict(args.novelty_arg)
     if args.env_arg:
         kw["env_kwargs"] = dict(args.env_arg)
-    config = check_config(DQNConfig(**kw))  # before the progress bar: errors are one line
-    from deep.envs import make_env
+    # A gymnasium id is a deep.envs name for the length of the run (checked: one line if not).
+    with available(args.env, env_kwargs=kw.get("env_kwargs"), argument="--env"):
+        config = check_config(DQNConfig(**kw))  # before the progress bar: errors are one line
+        check_v_max(config.env, config.rule, config.clip, config.v_max, argument="--v-max",
+                    env_kwargs=config.env_kwargs)  # fmt: skip
+        probe = make_env(config.env, **config.env_kwargs)  # the options' values, before the bar
+        probe.close()
+        bounded = (config.v_max is not None or is_builtin(config.env)
+                   or callable(getattr(probe, "v_max", None)))  # fmt: skip
+        return _train(args, config, bounded=bounded, preset=bool(presets))
 
-    make_env(config.env, **config.env_kwargs).close()  # the options' values, before the bar
+
+def _train(args: argparse.Namespace, config: Any, *, bounded: bool, preset: bool) -> int:
+    """Train the checked ``config`` (its environment available) and print what it measured:
+    ``max Q / V_MAX`` when a V_MAX is known (``bounded``), ``max Q`` otherwise."""
+    from deep.run import run
+
     if args.out is not None:
         output_dir(args.out, "--out")  # before training, not after
     resume_note(args, "no record was written (a run does not resume: start it again)")
@@ -129,10 +152,15 @@ def cmd_run(args: argparse.Namespace) -> int:
         f"kappa {args.kappa!r}{', clipped' if args.clip else ''}, seed {args.seed}, "
         f"{args.steps:,} steps   (as given)"
     )
-    print(
-        f"measured:  {len(ret)} episodes, {mean_tail}, "
-        f"max Q / V_MAX {sig(record.max_q_over_v_max)}, bonus mean {sig(record.bonus_mean)}"
-    )
+    if preset:
+        print(f"defaults:  the short-run preset of {args.env} (deep.gym_ids.PRESETS) under the "
+              f"options given")  # fmt: skip
+    if bounded:
+        q = f"max Q / V_MAX {sig(record.max_q_over_v_max)}"
+    else:  # the ratio to dqn's nominal 1 / (1 - gamma) would read as a bound: show max Q
+        q = f"max Q {sig(record.max_q_over_v_max * record.v_max)} (no V_MAX known)"
+    print(f"measured:  {len(ret)} episodes, {mean_tail}, {q}, "
+          f"bonus mean {sig(record.bonus_mean)}")  # fmt: skip
     print(f"time:      {timings['total']:.1f} s ({args.steps / timings['total']:,.0f} steps/s)")
     if args.out:
         print(f"record written to {args.out}/")
@@ -170,6 +198,8 @@ def register(sub: Any) -> None:
                         "terminal state worth 0, default) or r")  # fmt: skip
     r.add_argument("--no-double", action="store_true", help="plain (not double) DQN targets")
     r.add_argument("--gamma", type=_finite, help="discount in [0, 1) (default 0.99)")
+    r.add_argument("--v-max", type=_finite, help="V_MAX > 0 (default: the environment's own; "
+                   "needed by vmi, doie and --clip on a gymnasium id)")  # fmt: skip
     r.add_argument("--learning-starts", type=_nonneg_int, help="steps before learning")
     r.add_argument("--batch-size", type=_positive_int, help="minibatch size (default 64)")
     r.add_argument("--buffer-size", type=_positive_int, help="replay capacity (default 1e5)")

@@ -25,6 +25,7 @@ __all__ = [
     "ExplorationData",
     "exploration_data",
     "plot_exploration",
+    "readable_number",
 ]
 
 
@@ -127,11 +128,36 @@ def exploration_data(
     )
 
 
+def readable_number(x: float) -> str:
+    """``x`` for a title: ``1,681`` (an integer with thousands separators) from 100 up to a
+    million, three significant digits below (``16.8``, ``2``, ``0.0123``), and mathtext
+    powers of ten outside ``[0.001, 1e6)`` (``$1.68 \\times 10^{7}$``), never ``1.68e+03``."""
+    x = float(x)
+    if not np.isfinite(x):
+        raise ValueError(f"x = {x!r} must be finite")
+    size = abs(x)
+    if size == 0 or 1e-3 <= size < 100:
+        return f"{x:.3g}"
+    if 100 <= size < 1e6:
+        return f"{x:,.0f}"
+    mantissa, exponent = f"{x:.2e}".split("e")
+    return rf"${float(mantissa):.3g} \times 10^{{{int(exponent)}}}$"
+
+
+def _band_title(seeds: int) -> str:
+    """The legend title that says what the lines and the shaded bands are."""
+    if seeds == 1:
+        return "line: 1 seed (no band)"
+    return f"line: mean over {seeds} seeds\nshaded: mean ± 1 standard error"
+
+
 def plot_exploration(data: ExplorationData) -> Figure:
     """Plot :func:`exploration_data`: one column per environment. Top: cumulative reward
-    (mean +- standard error band) with the optimal policy's expected cumulative reward on the
-    same axes (black dashed). Bottom: sample complexity (steps not epsilon-optimal so far) with
-    its trivial bound ``t`` (every step counted, dotted)."""
+    (mean over seeds, shaded band mean +- one standard error over seeds, the legend says so)
+    with the optimal policy's expected cumulative reward on the same axes (black dashed).
+    Bottom: sample complexity (steps not epsilon-optimal so far, with the same band) and its
+    trivial bound ``t`` (every step counted, dotted); epsilon is in the title
+    (:func:`readable_number`)."""
     from matplotlib import colormaps
     from matplotlib.figure import Figure
     from matplotlib.ticker import EngFormatter
@@ -160,11 +186,13 @@ def plot_exploration(data: ExplorationData) -> Figure:
         title = _ENV_TITLES.get(env, env)
         top.set_title(f"{title}: cumulative reward ({len(data.seeds)} seeds)")
         top.set_ylabel("cumulative reward")
-        bottom.set_title(rf"{title}: sample complexity ($\epsilon = {data.epsilon[j]:.3g}$)")
+        bottom.set_title(rf"{title}: sample complexity ($\epsilon$ = "
+                         f"{readable_number(data.epsilon[j])})")
         bottom.set_ylabel(r"steps not $\epsilon$-optimal")
         top.yaxis.set_major_formatter(EngFormatter())
         for ax in (top, bottom):
             ax.set_xlabel("step t")
-        top.legend(loc="upper left", fontsize="small")
-        bottom.legend(loc="upper left", fontsize="small")
+        for ax in (top, bottom):
+            ax.legend(loc="upper left", fontsize="small", title=_band_title(len(data.seeds)),
+                      title_fontsize="small", alignment="left")
     return fig

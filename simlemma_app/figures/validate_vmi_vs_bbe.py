@@ -22,7 +22,8 @@ from .validation import band_note, load_validation, mean_band
 if TYPE_CHECKING:  # pragma: no cover
     from matplotlib.figure import Figure
 
-__all__ = ["VmiVsBbeData", "curves_of", "validate_vmi_vs_bbe_data", "plot_validate_vmi_vs_bbe"]
+__all__ = ["NOCLIP_OFFSET", "VmiVsBbeData", "curves_of", "plot_validate_vmi_vs_bbe",
+           "same_as_clipped", "validate_vmi_vs_bbe_data"]
 
 
 @dataclass(frozen=True, eq=False)
@@ -88,10 +89,35 @@ def curves_of(records: list[dict[str, Any]]) -> dict[str, list[dict[str, Any]]]:
     return curves
 
 
+#: The "not clipped" curves are drawn at ``kappa * NOCLIP_OFFSET`` with hollow markers, so that
+#: where they equal the clipped curves (VMI's always do: its targets never exceed V_MAX, so
+#: there is nothing to clip) both stay visible; the figure's title says so.
+NOCLIP_OFFSET = 1.15
+
+
+def same_as_clipped(curves: dict[str, list[dict[str, Any]]]) -> set[str]:
+    """The ``.../noclip`` keys of ``curves`` whose every point (kappa, return, its interval and
+    ``max_q_over_v_max``) equals that of the ``.../clip`` curve of the same novelty and rule."""
+    fields = ("kappa", "return", "return_low", "return_high", "max_q_over_v_max")
+    out = set()
+    for key, pts in curves.items():
+        if key.endswith("/noclip"):
+            twin = curves.get(key[: -len("noclip")] + "clip")
+            if twin is not None and [[p[f] for f in fields] for p in pts] == [
+                    [p[f] for f in fields] for p in twin]:  # fmt: skip
+                out.add(key)
+    return out
+
+
 def plot_validate_vmi_vs_bbe(data: VmiVsBbeData) -> Figure:
+    """Return over kappa (mean over seeds with its bootstrap bars) and the largest
+    ``max Q / V_MAX``, per novelty module; the "not clipped" curves are dashed, hollow and
+    drawn at ``kappa *`` :data:`NOCLIP_OFFSET`, and labelled "same as clipped" where they are
+    (:func:`same_as_clipped`)."""
     from matplotlib.figure import Figure
 
     modules = sorted({k.split("/")[0] for k in data.curves})
+    identical = same_as_clipped(data.curves)
     fig = Figure(figsize=(11, 3.6 * len(modules)), layout="constrained")
     axes = fig.subplots(len(modules), 2, squeeze=False)
     style = {"bbe": {"color": "tab:red", "marker": "o"}, "vmi": {"color": "tab:blue",
@@ -101,17 +127,22 @@ def plot_validate_vmi_vs_bbe(data: VmiVsBbeData) -> Figure:
             nov, rule, clip = key.split("/")
             if nov != module:
                 continue
-            k = [p["kappa"] for p in pts]
-            ls = "-" if clip == "clip" else ":"
-            label = f"{rule.upper()}, {'clipped' if clip == 'clip' else 'not clipped'}"
+            clipped = clip == "clip"
+            k = [p["kappa"] * (1.0 if clipped else NOCLIP_OFFSET) for p in pts]
+            ls = "-" if clipped else "--"
+            label = f"{rule.upper()}, {'clipped' if clipped else 'not clipped'}"
+            if key in identical:
+                label += " (same as clipped)"
+            marks = {} if clipped else {"markerfacecolor": "white", "markersize": 7,
+                                        "markeredgewidth": 1.5}  # fmt: skip
             ret = np.array([p["return"] for p in pts])
             band = np.array([[p["return_low"] for p in pts], [p["return_high"] for p in pts]])
             yerr = (np.maximum(np.stack([ret - band[0], band[1] - ret]), 0.0)
                     if data.seeds > 1 else None)  # fmt: skip
             row[0].errorbar(k, ret, yerr=yerr, linestyle=ls, capsize=2, label=label,
-                            **style[rule])  # fmt: skip
+                            **style[rule], **marks)  # fmt: skip
             row[1].plot(k, [p["max_q_over_v_max"] for p in pts], linestyle=ls, label=label,
-                        **style[rule])  # fmt: skip
+                        **style[rule], **marks)  # fmt: skip
         row[1].axhline(1.0, color="black", linestyle="--", linewidth=1,
                        label="V_MAX (VMI's bound, Eq. 6.4-6.5)")  # fmt: skip
         for ax in row:
@@ -129,5 +160,7 @@ def plot_validate_vmi_vs_bbe(data: VmiVsBbeData) -> Figure:
                       title_fontsize=7)  # fmt: skip
         row[1].legend(fontsize=7)
     fig.suptitle(f"VMI vs BBE on a combination lock ({data.profile} profile, {data.seeds} "
-                 f"seed(s); {data.source})", fontsize=9)  # fmt: skip
+                 f"seed(s); {data.source})\n'not clipped' points (dashed, hollow) are drawn at "
+                 f"{NOCLIP_OFFSET:g} x kappa so that they stay visible where they equal the "
+                 "clipped ones", fontsize=9)  # fmt: skip
     return fig
