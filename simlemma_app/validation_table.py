@@ -13,11 +13,12 @@ repository root after a full profile is regenerated).
 
 from __future__ import annotations
 
-import json
 import os
 import sys
 from pathlib import Path
 from typing import Any
+
+from tabular.sweep import write_atomic
 
 from ._format import sig
 
@@ -36,16 +37,16 @@ TARGET = Path("docs") / "results" / "validation.md"
 
 
 def load_summaries(root: str | os.PathLike[str] = "results") -> list[dict[str, Any]]:
-    """The full profile's stored summary of every experiment under ``root`` (those stored), in
-    the registry's order (:func:`deep.validate.names`, which imports no torch)."""
+    """The full profile's stored summary of every experiment under ``root`` that the ledger
+    can use (:func:`deep.validate.runner.read_summary`: records of the current code, all of
+    them summarized; JSON only, no torch), in the registry's order (:func:`deep.validate.
+    names`). A missing or stale profile has no row, as its claims have no measured status."""
     from deep.validate import names
+    from deep.validate.runner import read_summary
 
-    out = []
-    for name in names():
-        path = Path(root) / "validate" / name / "full" / "summary.json"
-        if path.is_file():
-            out.append(json.loads(path.read_text()))
-    return out
+    found = [read_summary(name, "full", out=Path(root) / "validate" / name / "full")
+             for name in names()]  # fmt: skip
+    return [f.summary for f in found if f.summary is not None]
 
 
 def measurement(verdict: dict[str, Any]) -> str:
@@ -94,9 +95,7 @@ def write(target: str | os.PathLike[str] = TARGET,
     tail = rest.split(END, 1)[1]
     new = head + block(root) + tail
     if new != text:
-        tmp = path.with_name(path.name + ".tmp")
-        tmp.write_text(new, encoding="utf-8")
-        os.replace(tmp, path)
+        write_atomic(path, new)
     return new != text
 
 

@@ -4,10 +4,12 @@ is not carried into the page, or a hand edit of the table, fails here."""
 
 from __future__ import annotations
 
+import shutil
 from pathlib import Path
 
 import pytest
 
+from deep.validate import names as vt_names
 from simlemma_app import validation_table as vt
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -18,9 +20,8 @@ def test_the_page_table_is_the_rendering_of_the_committed_summaries():
     assert text.count(vt.START) == 1 and text.count(vt.END) == 1
     block = text[text.index(vt.START):text.index(vt.END) + len(vt.END)]
     summaries = vt.load_summaries(ROOT / "results")
-    # every experiment whose full profile is committed (deep-sea's is not run yet)
-    assert {"cfn-counts", "vmi-vs-bbe", "doie-coverage", "fitted-q"} <= {
-        s["experiment"] for s in summaries}
+    # every experiment's full profile is committed and fresh
+    assert [s["experiment"] for s in summaries] == vt_names()
     assert all(s["profile"] == "full" and s["seeds"] >= 10 for s in summaries)
     assert block == vt.block(ROOT / "results")
 
@@ -62,3 +63,15 @@ def test_a_pipe_in_a_cell_does_not_split_the_row():
         {"claim": "a | b", "reference": "r", "numbers": {}, "verdict": "v"}]}
     row = vt.render([s]).splitlines()[-1]
     assert row == "| `e` (10, 20) | a \\| b (r) | - | v |"
+
+
+def test_a_summary_the_ledger_cannot_use_has_no_row(tmp_path):
+    # a copied summary.json without its records (or beside stale ones) is not a measurement
+    src = ROOT / "results" / "validate" / "fitted-q" / "full"
+    dst = tmp_path / "validate" / "fitted-q" / "full"
+    dst.mkdir(parents=True)
+    shutil.copy(src / "summary.json", dst / "summary.json")
+    assert vt.load_summaries(tmp_path) == []
+    shutil.copytree(src / "records", dst / "records")
+    shutil.copy(src / "code.json", dst / "code.json")
+    assert [s["experiment"] for s in vt.load_summaries(tmp_path)] == ["fitted-q"]

@@ -252,8 +252,9 @@ def run(args: argparse.Namespace) -> int:
     print(table(res))
     for line in unchecked_lines(res):
         print(line)
-    if measured_source_line(res):
-        print(measured_source_line(res))
+    source = measured_source_line(res)
+    if source:
+        print(source)
     print(summary_line(res))
     if coverage_line(res):
         print(coverage_line(res))
@@ -262,7 +263,7 @@ def run(args: argparse.Namespace) -> int:
     elif only and not args.no_report:
         print(f"--only checked {len(only)} of {len(REGISTRY)} claims: {DEFAULT_REPORT} is left "
               "as it is (--report FILE writes this subset's report)")
-    elif not args.no_report:
+    elif not args.no_report and args.profile == "quick":  # the committed report's profile
         print(_compare(res, DEFAULT_REPORT))
     if proofs_dir is not None:
         from proofs_check.proofs.export import export
