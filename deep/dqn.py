@@ -400,7 +400,8 @@ def _train(c: DQNConfig, progress: Any, timings: dict[str, float] | None) -> DQN
         _check_finite(next_obs, reward, step)
         replay.add(obs, action, reward, next_obs, bool(terminated), bool(truncated))
         if novelty is not None:
-            novelty.observe_trusted(obs_t.unsqueeze(0), torch.tensor([action]))
+            novelty.observe_trusted(obs_t.unsqueeze(0), torch.tensor([action])
+                                    if novelty.uses_actions else None)
         ep_return += reward
         ep_len += 1
         if terminated or truncated:
@@ -419,7 +420,9 @@ def _train(c: DQNConfig, progress: Any, timings: dict[str, float] | None) -> DQN
                 bonus = knownness_next = None
                 if novelty is not None and c.rule in ("bbe", "vmi"):
                     with timer:
-                        bonus = novelty.bonus_trusted(batch.obs, batch.actions)  # recomputed now
+                        # recomputed now (the visits' numbers let CFN reuse its frozen
+                        # prior's outputs of those states)
+                        bonus = novelty.bonus_trusted(batch.obs, batch.actions, batch.ids)
                     bonus_sum += float(bonus.sum())
                     bonus_n += bonus.numel()
                     bonus_max = max(bonus_max, float(bonus.max()))

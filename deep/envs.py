@@ -29,9 +29,11 @@ Conventions shared by all of them:
 
 from __future__ import annotations
 
+import contextlib
 import functools
 import math
-from collections.abc import Callable, Sequence
+import threading
+from collections.abc import Callable, Iterator, Sequence
 from dataclasses import dataclass
 from typing import Any
 
@@ -53,6 +55,8 @@ __all__ = [
     "OneHot",
     "ENVIRONMENTS",
     "make_env",
+    "registered",
+    "is_temporary",
 ]
 
 
@@ -683,6 +687,43 @@ ENVIRONMENTS: dict[str, Callable[..., gymnasium.Env]] = {
     **{name: functools.partial(_one_hot, name) for name in TABULAR_ENVIRONMENTS},
     "mountaincar": _mountain_car,
 }
+
+
+_REGISTRY_LOCK = threading.Lock()
+#: Open :func:`registered` blocks per name.
+_REGISTRY_USERS: dict[str, int] = {}
+
+
+@contextlib.contextmanager
+def registered(
+    name: str, constructor: Callable[..., gymnasium.Env], *, argument: str = "name"
+) -> Iterator[str]:
+    """Make ``name`` a key of :data:`ENVIRONMENTS` (built by ``constructor``) for the ``with``
+    block; yields ``name``. Reference-counted and thread-safe: nested and concurrent blocks
+    share one entry (the first block's constructor), removed when the last one leaves, so the
+    table is as before afterwards. A name the package already has outside any block is
+    refused: ``ValueError`` naming ``argument`` and the value."""
+    with _REGISTRY_LOCK:
+        if _REGISTRY_USERS.get(name, 0) == 0:
+            if name in ENVIRONMENTS:
+                raise ValueError(f"{argument} = {name!r} is already a name of deep.envs")
+            ENVIRONMENTS[name] = constructor
+        _REGISTRY_USERS[name] = _REGISTRY_USERS.get(name, 0) + 1
+    try:
+        yield name
+    finally:
+        with _REGISTRY_LOCK:
+            _REGISTRY_USERS[name] -= 1
+            if _REGISTRY_USERS[name] == 0:
+                del _REGISTRY_USERS[name]
+                ENVIRONMENTS.pop(name, None)
+
+
+def is_temporary(name: object) -> bool:
+    """Whether ``name`` is in :data:`ENVIRONMENTS` only for an open :func:`registered`
+    block."""
+    with _REGISTRY_LOCK:
+        return isinstance(name, str) and _REGISTRY_USERS.get(name, 0) > 0
 
 
 def make_env(name: str, **kwargs: Any) -> gymnasium.Env:

@@ -36,7 +36,6 @@ import contextlib
 import functools
 import importlib
 import re
-import threading
 from collections.abc import Iterator
 from typing import Any
 
@@ -86,18 +85,15 @@ def preset(env: str, steps: int) -> dict[str, Any]:
     return {**PRESETS[env], "eps_decay": max(1, steps // 2)}
 
 
-_LOCK = threading.Lock()
-_USERS: dict[str, int] = {}
 _ANSI = re.compile(r"\x1b\[[0-9;]*m")
 
 
 def is_builtin(env: object) -> bool:
     """Whether ``env`` is a name of :data:`deep.envs.ENVIRONMENTS` that :func:`available` did
     not put there."""
-    from .envs import ENVIRONMENTS
+    from .envs import ENVIRONMENTS, is_temporary
 
-    with _LOCK:
-        return isinstance(env, str) and env in ENVIRONMENTS and _USERS.get(env, 0) == 0
+    return isinstance(env, str) and env in ENVIRONMENTS and not is_temporary(env)
 
 
 def _bare_id(env: str, argument: str) -> str:
@@ -240,23 +236,12 @@ def available(
     concurrent blocks share one entry, removed when the last one leaves, so the table is as
     before afterwards. Bad ids raise ``ValueError`` naming ``argument`` and the value.
     """
-    from .envs import ENVIRONMENTS
+    from .envs import is_temporary, registered
 
     if is_builtin(env):
         yield env
         return
-    make_gym_env(env, argument=argument, **(env_kwargs or {})).close()
-    with _LOCK:
-        if _USERS.get(env, 0) == 0:
-            if env in ENVIRONMENTS:  # became a package name since the check above
-                raise ValueError(f"{argument} = {env!r} is already a name of deep.envs")
-            ENVIRONMENTS[env] = functools.partial(make_gym_env, env)
-        _USERS[env] = _USERS.get(env, 0) + 1
-    try:
+    if not is_temporary(env):  # an id in use by another block was checked by that block
+        make_gym_env(env, argument=argument, **(env_kwargs or {})).close()
+    with registered(env, functools.partial(make_gym_env, env), argument=argument):
         yield env
-    finally:
-        with _LOCK:
-            _USERS[env] -= 1
-            if _USERS[env] == 0:
-                del _USERS[env]
-                ENVIRONMENTS.pop(env, None)

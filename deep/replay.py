@@ -34,7 +34,7 @@ class Batch:
 
     Attributes
     ----------
-    obs, next_obs : (B, *obs_shape) float32
+    obs, next_obs : ``(B, *obs_shape)`` float32
     actions : (B,) int64
     rewards : (B,) float32
     terminated, truncated : (B,) float32 (1.0 or 0.0)
@@ -42,6 +42,10 @@ class Batch:
         Buffer slots of the transitions (for :meth:`Replay.update_priorities`).
     weights : (B,) float32
         Importance weights ``(N P(i))^-beta / max`` for prioritized sampling, ones otherwise.
+    ids : (B,) int64 ndarray
+        The transitions' 0-based numbers in the order they were added (the DQN adds one per
+        step, as its novelty module observes one state per step: see
+        :meth:`deep.novelty.NoveltyModule.bonus_trusted`).
     """
 
     obs: torch.Tensor
@@ -52,6 +56,7 @@ class Batch:
     truncated: torch.Tensor
     indices: np.ndarray
     weights: torch.Tensor
+    ids: np.ndarray
 
 
 def _positive_int(x: object, name: str) -> int:
@@ -149,6 +154,8 @@ class Replay:
         self._rew = np.zeros(self.capacity, dtype=np.float32)
         self._term = np.zeros(self.capacity, dtype=np.float32)
         self._trunc = np.zeros(self.capacity, dtype=np.float32)
+        self._ids = np.zeros(self.capacity, dtype=np.int64)
+        self._n_added = 0
         self._tree = None
         self._max_priority = 1.0
         if self.prioritized:
@@ -179,6 +186,8 @@ class Replay:
         self._rew[i] = reward
         self._term[i] = float(terminated)
         self._trunc[i] = float(truncated)
+        self._ids[i] = self._n_added
+        self._n_added += 1
         if self._tree is not None:
             self._tree.update(np.array([i]), np.array([self._max_priority**self.alpha]))
         self._next_slot = (i + 1) % self.capacity
@@ -211,6 +220,7 @@ class Replay:
             truncated=torch.from_numpy(self._trunc[idx]),
             indices=idx,
             weights=torch.from_numpy(weights),
+            ids=self._ids[idx],
         )
 
     def update_priorities(self, indices: np.ndarray, priorities: np.ndarray) -> None:

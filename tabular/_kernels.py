@@ -787,8 +787,9 @@ def _sweep_rows(P2, rows, r, g, prev, cur, lo, hi):
 @njit(cache=True)
 def policy_sweeps(P2, rows, r, g, u, n_max, target, spans):
     """Up to ``n_max`` sweeps ``u <- r + g * P2[rows] @ u``, stopping once the span of a
-    sweep's increment is at most ``target``. Returns ``(u_prev, u_last = T_pi u_prev, n)``
-    with ``spans[j]`` the span of sweep ``j``'s increment."""
+    sweep's increment is at most ``target``. Returns ``(u_prev, u_last = T_pi u_prev, n, lo,
+    hi)`` with ``spans[j]`` the span of sweep ``j``'s increment and ``lo, hi`` the extremes of
+    the last increment ``u_last - u_prev``."""
     S = u.shape[0]
     prev = u.copy()
     cur = np.empty(S)
@@ -806,7 +807,7 @@ def policy_sweeps(P2, rows, r, g, u, n_max, target, spans):
         if spans[j] <= target or j + 1 == n_max:
             break
         prev, cur = cur, prev
-    return prev, cur, n
+    return prev, cur, n, lo, hi
 
 
 @njit(parallel=True)
@@ -817,6 +818,52 @@ def policy_sweep_par(P2, rows, r, g, prev, cur, n_chunks):
     for c in prange(n_chunks):
         lo, hi = _chunk(S, n_chunks, c)
         _sweep_rows(P2, rows, r, g, prev, cur, lo, hi)
+
+
+@njit(cache=True)
+def backup_stats(q, v, tv):
+    """``tv[s] = max_a q[s, a]`` (NaN if any ``q[s, a]`` is, as ``numpy.max``), and
+    ``(min(tv - v), max(tv - v), max|v|, max|tv|)``: one pass for a step of
+    :func:`tabular.certified.solve`. The extremes of ``tv - v`` are NaN when any entry of it is
+    not finite."""
+    S, A = q.shape
+    lo = np.inf
+    hi = -np.inf
+    v_inf = 0.0
+    tv_inf = 0.0
+    finite = True
+    for s in range(S):
+        t = q[s, 0]
+        for a in range(1, A):
+            x = q[s, a]
+            if x > t or x != x:
+                t = x
+                if x != x:
+                    break
+        tv[s] = t
+        d = t - v[s]
+        if not np.isfinite(d):
+            finite = False
+        lo = min(lo, d)
+        hi = max(hi, d)
+        v_inf = max(v_inf, abs(v[s]))
+        tv_inf = max(tv_inf, abs(t))
+    if not finite:
+        lo = np.nan
+        hi = np.nan
+    return lo, hi, v_inf, tv_inf
+
+
+@njit(cache=True)
+def greedy_rows(q, rtol, r_all, rows, r):
+    """Rows of the greedy policy of ``q (S, A)`` in the flattened ``(S * A)`` model:
+    ``rows[s] = s * A + greedy(q)[s]`` (the rule of :func:`greedy`) and ``r[s] =
+    r_all[rows[s]]``."""
+    A = q.shape[1]
+    greedy(q, rtol, rows)
+    for s in range(q.shape[0]):
+        rows[s] += s * A
+        r[s] = r_all[rows[s]]
 
 
 @njit(cache=True)

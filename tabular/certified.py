@@ -24,20 +24,39 @@ lookahead ``q`` (exactly :func:`tabular.q_from_v` of ``v``), a greedy ``policy``
     step); the next iterate is the centre of that bracket. The same 1000-state model takes 2
     backups and 7 sweeps (the lookahead of the default ``v0 = 0`` is ``R``, free).
 ``"pi"``
-    Howard's policy iteration (thesis Sec. 2.1.3), delegated to
-    :func:`tabular.policy_iteration`, certified by the residual of its exact value; if float
-    noise leaves that certificate above ``tol``, bounds-accelerated backups from its value
-    finish the job.
+    Howard's policy iteration with exact evaluation (thesis Sec. 2.1.3; Puterman 1994,
+    Sec. 6.4), delegated to :func:`tabular.policy_iteration`, certified by the residual of its
+    exact value; if float noise leaves that certificate above ``tol``, bounds-accelerated
+    backups from its value finish the job.
 ``"auto"``
     ``"mpi"``, watching the measured span contraction of its sweeps: when a batch of sweeps
     ends without reaching its target and the sweeps still predicted at the measured rate
-    (geometric extrapolation of the batch's spans) cost more than :data:`PI_EVALUATIONS` exact
-    evaluations (a dense LU of ``S^3 / 3`` multiply-adds each, at :data:`LU_SPEEDUP` times the
-    rate of a memory-bound matrix-vector product, plus a backup), it switches to policy
-    iteration warm-started at the current greedy policy. On well-mixing models the sweeps
-    reach their target and ``"auto"`` is ``"mpi"``; on slowly mixing ones (a ring, where the
-    span contracts at about ``gamma`` per sweep) it becomes ``"pi"``. The result's ``method``
-    says which route produced the answer.
+    (geometric extrapolation of the batch's spans down to the span that certifies ``tol``)
+    cost more than :data:`PI_EVALUATIONS` exact evaluations (a dense LU of ``S^3 / 3``
+    multiply-adds each, at :data:`LU_SPEEDUP` times the rate of a memory-bound matrix-vector
+    product, plus a backup), it switches to policy iteration warm-started at the current
+    greedy policy (route ``"pi"``). The route so depends on the measured contraction, the
+    tolerance (the predicted sweeps grow with ``log(1 / tol)``) and the size (an evaluation
+    grows as ``S^3``, a sweep as ``S^2``). On well-mixing models the sweeps reach their
+    target and ``"auto"`` is ``"mpi"`` at every tolerance, including ``tol = 1e-10``: on the
+    benchmark's dense models (``S = 100`` to ``3000``, ``gamma = 0.95, 0.99``) three backups
+    and 8 to 20 sweeps reach rounding level, and one exact evaluation costs about as much as
+    the whole solve at ``S = 100`` and several times more above (measured:
+    ``numpy.linalg.solve`` of ``I - gamma P_pi`` in 45-80 us against a 60 us solve at ``S =
+    100``; 10-20 ms against 2-6 ms at 1000; 0.5 s on one BLAS thread, 0.3 s on two, against
+    50-75 ms at 3000). On slowly mixing models (a ring, where the span contracts at about
+    ``gamma`` per sweep) it becomes ``"pi"``. The result's ``method`` says which route
+    produced the answer.
+
+Implementation. The arithmetic of a step of ``"vi-bounds"``, ``"mpi"`` and ``"auto"`` (the
+extremes of ``T v - v`` with ``||v||`` and ``||T v||``, the greedy policy's rows, the batch of
+sweeps with the extremes of its last increment, the lookahead) is one compiled call each when
+numba is available (:mod:`tabular._kernels`), so a step costs a few microseconds of Python: at
+``S = 100`` the Python round trips were half of a solve's time (137 us before, 60 us now at
+``tol = 1e-10``, ``gamma = 0.99``; best of 200 calls). The iterates are the same bit for bit as
+those of the numpy expressions they replace (extremes and maxima are exact; the lookahead is
+the kernel :func:`tabular.q_from_v` uses): 576 solves of every bracket method on dense and ring
+models, ``tol`` from 1e-6 to 1e-12, return the same values, work counts and errors as before.
 
 Why not Gauss-Seidel. A Gauss-Seidel sweep roughly halves the number of *plain* value
 iterations on dense random MDPs (its sup-norm modulus is about ``gamma**2`` per sweep there),
@@ -92,6 +111,7 @@ from ._validation import PROB_ATOL, check_scalar_int
 from .iteration import ResolutionWatch, UnreachableTolerance, not_converged
 from .mdp import MDP
 from .solvers import (
+    TIE_RTOL,
     SolveResult,
     _check_record,
     _check_tol,
@@ -249,18 +269,28 @@ def _np_max(a: float, b: float) -> float:
     return a if (a > b or a != a) else b
 
 
-def _offsets_of(d_min: float, d_max: float, gamma: float) -> tuple[float, float]:
+def _offsets_of(
+    d_min: float, d_max: float, gamma: float, factors: tuple[float, float] | None = None
+) -> tuple[float, float]:
     """:func:`_offsets` of two floats for the model's row-sum tolerance, in Python floats:
-    the same numbers without numpy's per-call cost (the solver loop calls it per step)."""
-    c_lo = _sum_factor(gamma, 1.0 - PROB_ATOL)
-    c_hi = _sum_factor(gamma, 1.0 + PROB_ATOL)
+    the same numbers without numpy's per-call cost (the solver loop calls it per step).
+    ``factors``: :func:`_row_sum_factors` of ``gamma``, when the caller has them."""
+    c_lo, c_hi = _row_sum_factors(gamma) if factors is None else factors
+    if math.isinf(c_lo) or math.isinf(c_hi):
 
-    def times(d: float, c: float) -> float:
-        return 0.0 if (d == 0.0 and math.isinf(c)) else d * c
+        def times(d: float, c: float) -> float:
+            return 0.0 if (d == 0.0 and math.isinf(c)) else d * c
 
-    lo = _np_min(times(d_min, c_lo), times(d_min, c_hi))
-    hi = _np_max(times(d_max, c_lo), times(d_max, c_hi))
-    return lo, hi
+        lo = _np_min(times(d_min, c_lo), times(d_min, c_hi))
+        hi = _np_max(times(d_max, c_lo), times(d_max, c_hi))
+        return lo, hi
+    return _np_min(d_min * c_lo, d_min * c_hi), _np_max(d_max * c_lo, d_max * c_hi)
+
+
+def _row_sum_factors(gamma: float) -> tuple[float, float]:
+    """The factors ``c(sigma)`` of :func:`_offsets` at both ends ``1 -+ PROB_ATOL`` of the row
+    sums."""
+    return _sum_factor(gamma, 1.0 - PROB_ATOL), _sum_factor(gamma, 1.0 + PROB_ATOL)
 
 
 def macqueen_bounds(
@@ -382,6 +412,20 @@ def _policy_sweeps(
     target: float,
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """``(u_prev, u_last, spans)`` of up to ``n_max`` sweeps of :math:`T_\\pi` from ``u``."""
+    return _sweeps(P2, rows, r, g, u, n_max, target)[:3]
+
+
+def _sweeps(
+    P2: np.ndarray,
+    rows: np.ndarray,
+    r: np.ndarray,
+    g: float,
+    u: np.ndarray,
+    n_max: int,
+    target: float,
+) -> tuple[np.ndarray, np.ndarray, np.ndarray, float, float]:
+    """:func:`_policy_sweeps` and the extremes ``min, max`` of the last increment
+    ``u_last - u_prev``."""
     spans = np.empty(n_max)
     K = optimistic._load_kernels()
     if K is not None:
@@ -389,26 +433,88 @@ def _policy_sweeps(
         # One parallel region per sweep; the batch's work decides (as a backup's work would).
         n_chunks = K.chunks(n_max * S * S, S)
         if n_chunks == 1:
-            prev, cur, n = K.policy_sweeps(P2, rows, r, float(g), np.ascontiguousarray(u),
-                                           n_max, target, spans)  # fmt: skip
-            return prev, cur, spans[:n]
+            prev, cur, n, lo, hi = K.policy_sweeps(P2, rows, r, float(g),
+                                                   np.ascontiguousarray(u), n_max, target,
+                                                   spans)  # fmt: skip
+            return prev, cur, spans[:n], float(lo), float(hi)
         prev, cur = np.array(u, dtype=np.float64), np.empty(S)
         for j in range(n_max):
             K.policy_sweep_par(P2, rows, r, float(g), prev, cur, n_chunks)
             e = cur - prev
-            spans[j] = e.max() - e.min()
+            lo, hi = float(e.min()), float(e.max())
+            spans[j] = hi - lo
             if spans[j] <= target or j + 1 == n_max:
-                return prev, cur, spans[: j + 1]
+                return prev, cur, spans[: j + 1], lo, hi
             prev, cur = cur, prev
     P_pi = P2[rows]
     prev, cur = u, r + g * (P_pi @ u)
     for j in range(n_max):
         e = cur - prev
-        spans[j] = e.max() - e.min()
+        lo, hi = float(e.min()), float(e.max())
+        spans[j] = hi - lo
         if spans[j] <= target or j + 1 == n_max:
-            return prev, cur, spans[: j + 1]
+            return prev, cur, spans[: j + 1], lo, hi
         prev, cur = cur, r + g * (P_pi @ cur)
     raise AssertionError("unreachable")  # pragma: no cover
+
+
+class _Steps:
+    """The arithmetic of one step of :func:`_bounded_loop` on one model (trusted inputs).
+
+    With numba each piece is one compiled call (:mod:`tabular._kernels`), so the Python cost of
+    a step is a few microseconds (at 100 states it was half the time of a solve); without, the
+    same rules in numpy. Either way the lookahead is exactly :func:`tabular.q_from_v`'s (the
+    same kernel on the same flattened model), and the statistics are exact (extremes).
+    """
+
+    __slots__ = ("P", "R", "g", "S", "A", "P2", "R2", "K", "chunks")
+
+    def __init__(self, mdp: MDP) -> None:
+        self.P, self.R, self.g = mdp.P, mdp.R, float(mdp.gamma)
+        self.S, self.A = S, A = mdp.n_states, mdp.n_actions
+        self.P2 = np.ascontiguousarray(mdp.P).reshape(S * A, S)
+        self.R2 = np.ascontiguousarray(mdp.R, dtype=np.float64).reshape(S * A)
+        self.K = optimistic._load_kernels()
+        self.chunks = 1 if self.K is None else self.K.chunks(self.P2.size, S * A)
+
+    def stats(self, q: np.ndarray, v: np.ndarray) -> tuple[np.ndarray, float, float, float, float]:
+        """``(tv, min(tv - v), max(tv - v), ||v||_inf, ||tv||_inf)`` with ``tv = max_a q``;
+        the extremes are NaN (or infinite) when ``tv - v`` is not finite."""
+        if self.K is not None and q.flags.c_contiguous and v.flags.c_contiguous:
+            tv = np.empty(self.S)
+            lo, hi, v_inf, tv_inf = self.K.backup_stats(q, v, tv)
+            return tv, lo, hi, v_inf, tv_inf
+        tv = q.max(axis=-1)
+        d = tv - v
+        return (tv, float(d.min()), float(d.max()), float(np.max(np.abs(v))),
+                float(np.max(np.abs(tv))))  # fmt: skip
+
+    def greedy_rows(self, q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Rows ``s * A + pi[s]`` of the greedy policy ``pi`` of ``q`` (:func:`_greedy`'s rule)
+        in the flattened model, and their rewards."""
+        if self.K is not None and q.flags.c_contiguous:
+            rows, r = np.empty(self.S, np.int64), np.empty(self.S)
+            self.K.greedy_rows(q, TIE_RTOL, self.R2, rows, r)
+            return rows, r
+        rows = np.arange(self.S) * self.A + _greedy(q)
+        return rows, self.R2[rows]
+
+    def policy(self, rows: np.ndarray) -> np.ndarray:
+        """The policy whose rows are ``rows``."""
+        return rows - np.arange(self.S) * self.A
+
+    def lookahead(self, v: np.ndarray) -> np.ndarray:
+        """``R + gamma * P @ v``, ``(S, A)``: exactly what :func:`tabular.q_from_v` returns."""
+        K = self.K
+        if K is None:
+            return _lookahead(self.P, self.R, self.g, v)
+        out = np.empty((1, self.S * self.A))
+        V = np.ascontiguousarray(v, dtype=np.float64).reshape(1, self.S)
+        if self.chunks > 1:
+            K.lookahead_par(self.P2, self.R2, self.g, V[0], out[0], self.chunks)
+        else:
+            K.lookahead(self.P2, self.R2, self.g, V, out)
+        return out.reshape(self.S, self.A)
 
 
 # --------------------------------------------------------------------------------------------
@@ -483,6 +589,41 @@ def _sweep_target(tol: float, gamma: float) -> float:
     return tol * (1.0 - gamma) ** 2 / (gamma * (1.0 + gamma))
 
 
+def _evaluation_cost(S: int, A: int) -> float:
+    """Cost of one step of policy iteration in multiply-adds at the rate of a matrix-vector
+    product: gather :math:`P_\\pi` (``S^2``), the dense LU (``S^3 / 3`` at
+    :data:`LU_SPEEDUP`) and the lookahead (``S^2 A``)."""
+    return S * S + S**3 / (3.0 * LU_SPEEDUP) + S * S * A
+
+
+def _exact_is_cheaper(spans: np.ndarray, target: float, S: int, A: int) -> bool:
+    r"""The switch of ``"auto"`` (trusted inputs): whether :data:`PI_EVALUATIONS` exact
+    evaluations are predicted to cost less than the sweeps still needed.
+
+    ``spans`` are those of a batch of sweeps that ended above its target. Their geometric rate
+    over the second half of the batch predicts how many more sweeps bring the span down to
+    ``target``, the span that certifies ``tol`` (:func:`_sweep_target`), each with its share of
+    the backup that follows every ``spans.size`` sweeps; against them,
+    ``PI_EVALUATIONS * _evaluation_cost(S, A)``. So the route depends on all three: the
+    measured contraction (the rate), the tolerance (the prediction grows with
+    ``log(1 / tol)``) and the size (an evaluation grows as ``S^3``, a sweep as ``S^2``). Spans
+    that stopped contracting predict infinitely many sweeps.
+
+    In code: ``more = log(target / spans[-1]) / log(rate)``; switch when ``more * (S^2 + S^2 A
+    / n) > PI_EVALUATIONS * _evaluation_cost(S, A)``.
+    """
+    n = spans.size
+    first = spans[n // 2]
+    steps = n - 1 - n // 2
+    rate = (spans[-1] / first) ** (1.0 / steps) if steps > 0 and first > 0 else 1.0
+    if rate >= 1.0 or not math.isfinite(rate):
+        more = math.inf
+    else:
+        more = math.log(target / spans[-1]) / math.log(rate)
+    sweep_cost = more * (S * S + S * S * A / n)
+    return sweep_cost > PI_EVALUATIONS * _evaluation_cost(S, A)
+
+
 def _bounded_loop(
     mdp: MDP,
     v: np.ndarray,
@@ -503,24 +644,19 @@ def _bounded_loop(
     policy's bracket after up to ``n_sweeps`` sweeps of :math:`T_\\pi`. ``switch``: hand over
     to policy iteration when the sweeps are predicted to cost more than exact evaluation.
     """
-    P, R, g = mdp.P, mdp.R, mdp.gamma
-    S, A = mdp.n_states, mdp.n_actions
-    P2 = np.ascontiguousarray(P).reshape(S * A, S)
-    R2 = np.ascontiguousarray(R).reshape(S * A)
+    g, S, A = mdp.gamma, mdp.n_states, mdp.n_actions
+    ops = _Steps(mdp)
+    factors = _row_sum_factors(g)
     target = _sweep_target(tol, g)
-    # Multiply-adds at the rate of a matrix-vector product: gather P_pi, LU, lookahead.
-    pi_cost = PI_EVALUATIONS * (S * S + S**3 / (3.0 * LU_SPEEDUP) + S * S * A)
     half_prev = math.inf  # certified distance of v from V* as a bracket centre
     used_sweeps = False
     modulus = g * (1.0 + PROB_ATOL)  # the contraction of T (rows sum to 1 within PROB_ATOL)
     watch = ResolutionWatch(tol, modulus, S, f"solve(method={requested!r})", "backups")
     for k in range(max_iter + 1):
-        tv = q.max(axis=-1)
         # d = T v - v once per step: its extremes give the residual, the residual certificate
         # (residual_bound), MacQueen's bracket (macqueen_midpoint) and the forcing span, the
         # same numbers as those functions compute from tv and v
-        d = tv - v
-        d_min, d_max = float(d.min()), float(d.max())
+        tv, d_min, d_max, v_inf, tv_inf = ops.stats(q, v)
         residual = _np_max(abs(d_max), abs(d_min))  # max |d|, +0.0 for d = 0
         bound = min(half_prev, residual / (1.0 - modulus) if modulus < 1.0 else math.inf)
         if not math.isfinite(residual):
@@ -531,41 +667,35 @@ def _bounded_loop(
         if bound <= tol:
             method = "mpi" if used_sweeps else "vi-bounds"
             return _result(v, q, residual, bound, k, method, requested, n)
-        watch.see(k, v, residual, bound)
+        watch.see(k, v, residual, bound, v_inf)
         if k == max_iter:
             break
-        lo, hi = _offsets_of(d_min, d_max, g)
+        lo, hi = _offsets_of(d_min, d_max, g, factors)
         half = 0.5 * (hi - lo)
         if half <= tol or n_sweeps == 0:
             v, half_prev = tv + 0.5 * (lo + hi), half  # the centre of the bracket
         else:
-            pi = _greedy(q)
-            rows = np.arange(S) * A + pi
+            rows, r = ops.greedy_rows(q)
             forced = max(target, FORCING * (d_max - d_min))
-            u_prev, u, spans = _policy_sweeps(P2, rows, R2[rows], g, tv, n_sweeps, forced)
+            u_prev, u, spans, e_min, e_max = _sweeps(ops.P2, rows, r, g, tv, n_sweeps, forced)
             n.sweeps += spans.size
             used_sweeps = True
             # A batch whose spans ended at rounding level (SPAN_FLOOR units of eps ||T v||)
             # is no reason to switch: below it the spans only wander, and exact evaluation
             # cannot do better in float64 (at tol = 1e-10 and gamma = 0.99 the certifying
             # span is below the rounding of the sweeps themselves).
-            floor = SPAN_FLOOR * _EPS * float(np.max(np.abs(tv)))
-            if switch and spans.size == n_sweeps and spans[-1] > max(forced, floor):
-                first = spans[spans.size // 2]
-                steps = spans.size - 1 - spans.size // 2
-                rate = (spans[-1] / first) ** (1.0 / steps) if steps > 0 and first > 0 else 1.0
-                if rate >= 1.0 or not math.isfinite(rate):
-                    more = math.inf
-                else:
-                    more = math.log(target / spans[-1]) / math.log(rate)
-                sweep_cost = more * (S * S + S * S * A / n_sweeps)
-                if sweep_cost > pi_cost:
-                    return _solve_pi(mdp, tol, max_iter - k, pi, requested, n)
-            e = u - u_prev
-            lo, hi = _offsets_of(float(e.min()), float(e.max()), g)
+            floor = SPAN_FLOOR * _EPS * tv_inf
+            if (
+                switch
+                and spans.size == n_sweeps
+                and spans[-1] > max(forced, floor)
+                and _exact_is_cheaper(spans, target, S, A)
+            ):
+                return _solve_pi(mdp, tol, max_iter - k, ops.policy(rows), requested, n)
+            lo, hi = _offsets_of(e_min, e_max, g, factors)
             v = u + 0.5 * (lo + hi)  # the centre of T_pi's bracket (macqueen_midpoint)
             half_prev = math.inf
-        q = _lookahead(P, R, g, v)
+        q = ops.lookahead(v)
         n.backups += 1
     raise _not_converged(requested, max_iter, "backups", bound, tol, v, g)
 
@@ -607,7 +737,8 @@ def solve(
         Target for the certified error bound, ``> 0``.
     method : {"auto", "vi", "vi-bounds", "mpi", "pi"}, optional
         See the module docstring. ``"auto"`` (default) runs ``"mpi"`` and switches to policy
-        iteration when the measured contraction of the sweeps makes exact evaluation cheaper.
+        iteration when the measured contraction of the sweeps, at this ``tol`` and size, makes
+        exact evaluation cheaper.
     max_iter : int, optional
         Maximum number of backups (``"vi"``, ``"vi-bounds"``, ``"mpi"``, ``"auto"``) or policy
         evaluations (``"pi"``), ``>= 1``.
@@ -644,9 +775,14 @@ def solve(
     _check_record(mdp, MDP, "mdp")
     if tol is None:  # a float conversion would read it as NaN
         raise TypeError("tol must be a real number > 0, got None")
-    tol = _check_tol(tol)
+    # The common case, a finite positive Python float and a Python int >= 1, passes as is
+    # (the checks cost more than a 100-state solve's arithmetic step); anything else goes
+    # through the full checks and their messages.
+    if not (type(tol) is float and 0.0 < tol < math.inf):
+        tol = _check_tol(tol)
     method = _check_method(method)
-    max_iter = check_scalar_int(max_iter, "max_iter", 1)
+    if not (type(max_iter) is int and max_iter >= 1):
+        max_iter = check_scalar_int(max_iter, "max_iter", 1)
     S = mdp.n_states
     v = None if v0 is None else _check_values(v0, S, "v0", batch=False).copy()
     if method == "vi":

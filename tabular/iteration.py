@@ -165,23 +165,29 @@ class ResolutionWatch:
         self.stalled = 0
         self.seen: dict[bytes, int] = {}
 
-    def at_rounding_level(self, v: np.ndarray, residual: float) -> bool:
-        """Whether ``v`` is a fixed point up to rounding: ``residual <= slack * ||v||_inf``."""
-        return residual <= self.slack * float(np.max(np.abs(v)))
+    def at_rounding_level(self, v: np.ndarray, residual: float, v_inf: float | None = None) -> bool:
+        """Whether ``v`` is a fixed point up to rounding: ``residual <= slack * ||v||_inf``
+        (``v_inf``: ``||v||_inf`` when the caller already has it)."""
+        if v_inf is None:
+            v_inf = float(np.max(np.abs(v)))
+        return residual <= self.slack * v_inf
 
-    def see(self, k: int, v: np.ndarray, residual: float, bound: float) -> None:
+    def see(
+        self, k: int, v: np.ndarray, residual: float, bound: float, v_inf: float | None = None
+    ) -> None:
         """Record iteration ``k`` (bound above ``tol``); raise when the loop has stalled.
 
         Two stops, both only at rounding level: a **cycle**, ``v_k`` equal bit for bit to an
         earlier iterate (the loop's next iterate and its bound are functions of ``v`` alone, so
         it repeats those iterations' bounds, all above ``tol``, forever: a proof that ``tol``
         is not reached), and :data:`STALL_ITERATIONS` iterations without a better bound (the
-        iterates wander over the float lattice around ``V*`` without getting closer)."""
+        iterates wander over the float lattice around ``V*`` without getting closer).
+        ``v_inf``, optional: ``||v||_inf``, when the caller has computed it."""
         improved = bound < self.best
         if improved:
             self.best = bound
             self.stalled = 0
-        if not self.at_rounding_level(v, residual):
+        if not self.at_rounding_level(v, residual, v_inf):
             self.stalled = 0
             return
         key = hashlib.blake2b(np.ascontiguousarray(v).tobytes(), digest_size=16).digest()

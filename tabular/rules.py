@@ -13,29 +13,29 @@ Notation (README): ``r`` rewards, ``v_next`` / ``v`` next-state values, ``gamma`
 discount (per sample: ``gamma * (1 - terminated)`` gives no bootstrap at terminals),
 ``eps_t`` an **L1** radius (total variation ``eps_t / 2``), ``v_max`` :math:`V_{MAX}`.
 
-==============================  ===============================================  ==========
-rule                            in code                                          thesis
-==============================  ===============================================  ==========
-:func:`td_target`               ``r + gamma * v_next``                           Eq. 2.5
-:func:`q_learning_update`       ``q + alpha * (target - q)``                     Eq. 2.1
-:func:`bbe_target`              ``r + bonus + gamma * v_next``                   Eq. 2.7
-:func:`vmi_target`              ``r + gamma*(w*v_max + (1-w)*v_next)``           Eq. 6.3-6.4
-:func:`vmi_weight`              ``clip(kappa/(gamma*v_max) * bonus, 0, 1)``      Eq. 6.5
-:func:`q_plus`                  ``kappa*q + (1-kappa)*q_max``                    Eq. 5.1
-:func:`doie_target`             ``r + gamma * max_a' q_plus(q', kappa', q_max)`` Eq. 5.2
-:func:`doie_action`             ``argmax_a q_plus(q, kappa, q_max)``             Eq. 5.3
-:func:`knownness`               ``1 / (1 + (d_min/d0)**2)``                      Eq. 5.6, 5.9
-:func:`optimistic_d_min`        ``max(d_min - eps, 0)``                          Eq. 5.8
-:func:`clip_target`             ``min(y, v_max)``                                ch. 6 fn. 3
-:func:`cfn_bonus`               ``sqrt(mean(f**2, -1))``                         Eq. 3.4
-:func:`cfn_priority`            ``alpha/n_updates + (1-alpha)*mean(f**2, -1)``   Eq. 3.5
+==============================  ================================================  ============
+rule                            in code                                           thesis
+==============================  ================================================  ============
+:func:`td_target`               ``r + gamma * v_next``                            Eq. 2.5
+:func:`q_learning_update`       ``q + alpha * (target - q)``                      Eq. 2.1
+:func:`bbe_target`              ``r + bonus + gamma * v_next``                    Eq. 2.7
+:func:`vmi_target`              ``r + gamma*(w*v_max + (1-w)*v_next)``            Eq. 6.3-6.4
+:func:`vmi_weight`              ``clip(kappa/(gamma*v_max) * bonus, 0, 1)``       Eq. 6.5
+:func:`q_plus`                  ``kappa*q + (1-kappa)*q_max``                     Eq. 5.1
+:func:`doie_target`             ``r + gamma * max_a' q_plus(q', kappa', q_max)``  Eq. 5.2
+:func:`doie_action`             ``argmax_a q_plus(q, kappa, q_max)``              Eq. 5.3
+:func:`knownness`               ``1 / (1 + (d_min/d0)**2)``                       Eq. 5.6, 5.9
+:func:`optimistic_d_min`        ``max(d_min - eps, 0)``                           Eq. 5.8
+:func:`clip_target`             ``min(y, v_max)``                                 ch. 6 fn. 3
+:func:`cfn_bonus`               ``sqrt(mean(f**2, -1))``                          Eq. 3.4
+:func:`cfn_priority`            ``alpha/n_updates + (1-alpha)*mean(f**2, -1)``    Eq. 3.5
 :func:`expected_value`          ``p @ v`` (``sum(p * v, -1)`` for batched ``v``)  Eq. 6.2
-:func:`empirical_expectation`   ``r + gamma * p @ v``                            Sec. 6.1.1
-:func:`mbie_expectation`        ``max_{||q-p||_1 <= eps_t} q @ v``               Eq. 6.1
-:func:`mbie_eb_expectation`     ``bonus + gamma * p @ v`` (plus ``r``)           Sec. 6.1.2
-:func:`vmi_expectation`         :func:`vmi_target` in expectation over ``p``     Eq. 6.3
-:func:`distributional_mbie`     the mean of D.1's shifted target distribution    App. D.1
-==============================  ===============================================  ==========
+:func:`empirical_expectation`   ``r + gamma * p @ v``                             Sec. 6.1.1
+:func:`mbie_expectation`        ``max_{||q-p||_1 <= eps_t} q @ v``                Eq. 6.1
+:func:`mbie_eb_expectation`     ``bonus + gamma * p @ v`` (plus ``r``)            Sec. 6.1.2
+:func:`vmi_expectation`         :func:`vmi_target` in expectation over ``p``      Eq. 6.3
+:func:`distributional_mbie`     the mean of D.1's shifted target distribution     App. D.1
+==============================  ================================================  ============
 
 Inputs (checked at the top of every rule, cheaply: the deep-RL layer calls the rules on every
 step, so no check reads an array's values or synchronises a device):

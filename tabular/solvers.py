@@ -307,6 +307,14 @@ def _evaluate(mdp: MDP, pi: np.ndarray) -> np.ndarray:
     return _solve(np.eye(mdp.n_states) - mdp.gamma * P_pi, R_pi, "V^pi")
 
 
+def _evaluate_actions(mdp: MDP, action: np.ndarray) -> np.ndarray:
+    """:func:`_evaluate` of the deterministic policy ``action (S,)``: ``P[s, action[s]]``
+    gathered instead of summed over actions (bit for bit the same matrix and rewards)."""
+    rows = np.arange(mdp.n_states)
+    P_pi, R_pi = mdp.P[rows, action], mdp.R[rows, action]
+    return _solve(np.eye(mdp.n_states) - mdp.gamma * P_pi, R_pi, "V^pi")
+
+
 def evaluate(mdp: MDP, policy: ArrayLike) -> np.ndarray:
     r"""Exact value of a policy from the Bellman equation (thesis Eq. 4.5).
 
@@ -523,8 +531,12 @@ def policy_iteration(
     # Current deterministic action per state, -1 where policy0 is not one-hot.
     action = np.where(pi.max(axis=-1) == 1.0, np.argmax(pi, axis=-1), -1)
     improve_rtol = max(TIE_RTOL, 16.0 * _EPS * S / (1.0 - gamma))
+    # Exactly one-hot rows (each has a 1.0, and there is one nonzero per row).
+    one_hot = bool(np.all(action >= 0)) and np.count_nonzero(pi) == S
     for k in range(1, max_iter + 1):
-        v = _evaluate(mdp, pi)
+        # A deterministic policy's chain is a gather of rows of P (``S^2``), the same numbers
+        # as the weighted sum over actions (``S^2 A``) with one weight 1 and the rest 0.
+        v = _evaluate_actions(mdp, action) if one_hot else _evaluate(mdp, pi)
         q = _lookahead(mdp.P, mdp.R, gamma, v)
         gain = q.max(axis=-1) - np.einsum("sa,sa->s", pi, q)
         switch = (gain > improve_rtol * np.max(np.abs(q))) | (action < 0)
@@ -542,6 +554,7 @@ def policy_iteration(
         action = np.where(switch, _greedy(q), action)
         pi = np.zeros((S, A))
         pi[rows, action] = 1.0
+        one_hot = True
     raise RuntimeError(
         f"policy_iteration did not converge: the policy was still improving after "
         f"max_iter = {max_iter} evaluations (largest gain {float(np.max(gain)):.6g})"

@@ -3,6 +3,8 @@ these once; the internals trust their inputs. Each error names the argument and 
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 import torch
 
@@ -10,9 +12,15 @@ from tabular._validation import check_scalar_int
 
 #: Floating dtypes whose CPU tensors numpy can view without a copy.
 NUMPY_FLOATS = (torch.float16, torch.float32, torch.float64)
-#: Signed integer dtypes and the unsigned numpy dtype of the same width (the range check).
-_SIGNED = {torch.int64: np.uint64, torch.int32: np.uint32, torch.int16: np.uint16,
-           torch.int8: np.uint8, torch.uint8: np.uint8}  # fmt: skip
+#: Integer dtypes, the unsigned numpy dtype of the same width and the largest ``n_actions``
+#: for which the unsigned view proves the range (a negative entry, viewed unsigned, is at least
+#: ``2**(bits - 1)``; uint8 has no negative entries).
+_SIGNED = {torch.int64: (np.uint64, 1 << 63), torch.int32: (np.uint32, 1 << 31),
+           torch.int16: (np.uint16, 1 << 15), torch.int8: (np.uint8, 1 << 7),
+           torch.uint8: (np.uint8, 1 << 8)}  # fmt: skip
+#: Observation entries whose finiteness is proven by one BLAS dot product (larger batches use a
+#: reduction: OpenBLAS may thread long dot products).
+_DOT_MAX = 4096
 
 __all__ = ["NUMPY_FLOATS", "check_obs_shape", "check_obs", "check_actions"]
 
@@ -39,19 +47,23 @@ def check_obs(obs: object, obs_shape: tuple[int, ...], name: str = "obs") -> tor
         raise TypeError(f"{name} must be a torch.Tensor, got {type(obs).__name__}")
     if not obs.is_floating_point():
         raise TypeError(f"{name} must be a floating tensor, got dtype {obs.dtype}")
-    if tuple(obs.shape[1:]) != obs_shape or obs.ndim != len(obs_shape) + 1:
+    shape = obs.shape
+    if len(shape) != len(obs_shape) + 1 or shape[1:] != obs_shape:
         raise ValueError(
-            f"{name} must have shape (B, {', '.join(map(str, obs_shape))}), got {tuple(obs.shape)}"
+            f"{name} must have shape (B, {', '.join(map(str, obs_shape))}), got {tuple(shape)}"
         )
-    if obs.dtype in NUMPY_FLOATS and obs.device.type == "cpu":
+    dtype = obs.dtype
+    if obs.is_cpu and dtype in NUMPY_FLOATS:
         a = (obs.detach() if obs.requires_grad else obs).numpy()
-        if obs.dtype == torch.float64:
-            ok = bool(np.isfinite(a).all())
+        # A finite sum of squares (float32 and float64, up to _DOT_MAX entries: one dot
+        # product, half a microsecond) or a finite float64 sum proves every entry finite: NaN
+        # and inf propagate through both, and squares add no cancellation. A non-finite total
+        # may be an overflow of finite entries, so only then are the entries checked one by one.
+        if dtype != torch.float16 and a.size <= _DOT_MAX:
+            total = np.vdot(a, a)
         else:
-            # A finite sum proves every entry finite (NaN and inf propagate through a sum), and
-            # a float64 sum of float32 or float16 entries cannot overflow: two microseconds
-            # against four for small batches.
-            ok = bool(np.isfinite(np.add.reduce(a, axis=None, dtype=np.float64)))
+            total = np.add.reduce(a, axis=None, dtype=np.float64)
+        ok = math.isfinite(total) or bool(np.isfinite(a).all())
     else:
         ok = bool(torch.isfinite(obs).all())
     if not ok:
@@ -64,15 +76,16 @@ def check_actions(actions: object, batch: int, n_actions: int) -> torch.Tensor:
     """An integer tensor of shape ``(batch,)`` with entries in ``[0, n_actions)``."""
     if not isinstance(actions, torch.Tensor):
         raise TypeError(f"actions must be a torch.Tensor, got {type(actions).__name__}")
-    if actions.is_floating_point() or actions.is_complex() or actions.dtype == torch.bool:
-        raise TypeError(f"actions must be an integer tensor, got dtype {actions.dtype}")
-    if tuple(actions.shape) != (batch,):
+    dtype = actions.dtype
+    if actions.is_floating_point() or actions.is_complex() or dtype == torch.bool:
+        raise TypeError(f"actions must be an integer tensor, got dtype {dtype}")
+    if actions.shape != (batch,):
         raise ValueError(f"actions must have shape ({batch},), got {tuple(actions.shape)}")
-    unsigned = _SIGNED.get(actions.dtype)
-    if unsigned is not None and batch and actions.device.type == "cpu":
-        # viewed as unsigned, a negative entry is larger than any n_actions: one reduction
-        ok = bool(actions.numpy().view(unsigned).max() < n_actions)
-    elif actions.device.type == "cpu" and batch:
+    view = _SIGNED.get(dtype)
+    if view is not None and batch and actions.is_cpu and n_actions <= view[1]:
+        # viewed as unsigned, a negative entry is at least n_actions: one reduction
+        ok = bool(np.maximum.reduce(actions.numpy().view(view[0])) < n_actions)
+    elif actions.is_cpu and batch:
         a = actions.numpy()
         ok = bool(a.min() >= 0 and a.max() < n_actions)
     else:
@@ -81,4 +94,4 @@ def check_actions(actions: object, batch: int, n_actions: int) -> torch.Tensor:
         bad = (actions < 0) | (actions >= n_actions)
         i = int(torch.argmax(bad.to(torch.uint8)))
         raise ValueError(f"actions[{i}] = {int(actions[i])} is outside [0, {n_actions})")
-    return actions if actions.dtype == torch.int64 else actions.to(torch.int64)
+    return actions if dtype == torch.int64 else actions.to(torch.int64)

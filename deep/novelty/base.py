@@ -10,9 +10,10 @@ one), may learn (:meth:`NoveltyModule.update`), and saves its whole state
 
 The public methods validate their arguments once (errors name the argument and the value) and
 then call the module's ``_observe`` / ``_bonus`` / ``_knownness`` on trusted tensors.
-:meth:`bonus` and :meth:`knownness` run under ``torch.no_grad()`` and reflect the module's
-current state: no cached value is ever returned. Outputs have the dtype of ``obs``, shape
-``(B,)``.
+:meth:`bonus` and :meth:`knownness` run under ``torch.no_grad()`` (a module that computes in
+numpy on host copies of its inputs, ``uses_autograd = False``, builds no graph and skips the
+context, a microsecond a call) and reflect the module's current state: no cached value is ever
+returned. Outputs have the dtype of ``obs``, shape ``(B,)``.
 
 Inputs: ``B = 0`` (an empty batch) is valid everywhere: it observes nothing and answers with an
 empty tensor (``(0,)``, or ``(0, n_actions)`` for :meth:`NoveltyModule.knownness_all`).
@@ -23,17 +24,33 @@ distances and counts) and answered in their dtype. NaN or infinite observations,
 wrongly shaped ``obs``, and boolean, floating, 0-d or out-of-range ``actions`` are refused
 with the argument, the entry or the shape in the message.
 
-==========================================  ====================  ===========  ==========
-module                                      bonus                 knownness    learns
-==========================================  ====================  ===========  ==========
-:class:`~deep.novelty.cfn.CFN`              Eq. 3.4, state        --           yes
-:class:`~deep.novelty.rnd.RND`              prediction error      --           yes
-:class:`~deep.novelty.exact_counts.\        ``1/sqrt(max(N,1))``  counts       no
-ExactCounts`
-:class:`~deep.novelty.discretized_counts.\  ``1/sqrt(max(N,1))``  counts       no
-DiscretizedCounts`
-:class:`~deep.novelty.knownness.Knownness`  ``1 - kappa_hat``     Eq. 5.9      no
-==========================================  ====================  ===========  ==========
+.. list-table::
+   :header-rows: 1
+
+   * - module
+     - bonus
+     - knownness
+     - learns
+   * - :class:`~deep.novelty.cfn.CFN`
+     - Eq. 3.4, state
+     - --
+     - yes
+   * - :class:`~deep.novelty.rnd.RND`
+     - prediction error
+     - --
+     - yes
+   * - :class:`~deep.novelty.exact_counts.ExactCounts`
+     - ``1/sqrt(max(N,1))``
+     - counts
+     - no
+   * - :class:`~deep.novelty.discretized_counts.DiscretizedCounts`
+     - ``1/sqrt(max(N,1))``
+     - counts
+     - no
+   * - :class:`~deep.novelty.knownness.Knownness`
+     - ``1 - kappa_hat``
+     - Eq. 5.9
+     - no
 """
 
 from __future__ import annotations
@@ -41,6 +58,7 @@ from __future__ import annotations
 from abc import ABC, abstractmethod
 from typing import Any
 
+import numpy as np
 import torch
 
 from tabular._validation import check_scalar_int
@@ -69,10 +87,17 @@ class NoveltyModule(ABC):
     has_knownness : bool
         Whether :meth:`knownness` is implemented (a value in ``[0, 1]``, 1 = known, as DOIE's
         Eq. 5.1 uses it).
+    uses_autograd : bool
+        Whether the module computes with torch operations that could record a graph: then
+        every public method runs it under ``torch.no_grad()``. ``False`` for a module that
+        computes in numpy on host copies of its inputs and returns fresh tensors: then
+        :meth:`observe`, :meth:`bonus` and :meth:`knownness` skip the context (it would cost a
+        microsecond a call and change nothing).
     """
 
     uses_actions: bool = False
     has_knownness: bool = False
+    uses_autograd: bool = True
 
     def __init__(self, obs_shape: tuple[int, ...], n_actions: int) -> None:
         self.obs_shape = check_obs_shape(obs_shape)
@@ -97,6 +122,9 @@ class NoveltyModule(ABC):
         ``actions``, which may be ``None``)."""
         x = self._obs(obs)
         a = self._actions(actions, x.shape[0], required=True) if self.uses_actions else None
+        if not self.uses_autograd:
+            self._observe(x, a)
+            return
         with torch.no_grad():
             self._observe(x, a)
 
@@ -104,6 +132,8 @@ class NoveltyModule(ABC):
         """The novelty bonus ``B(s, a)`` of each row, ``(B,)``, from the current state."""
         x = self._obs(obs)
         a = self._actions(actions, x.shape[0], required=False) if self.uses_actions else None
+        if not self.uses_autograd:
+            return self._bonus(x, a)
         with torch.no_grad():
             return self._bonus(x, a)
 
@@ -113,6 +143,8 @@ class NoveltyModule(ABC):
             raise NotImplementedError(f"{type(self).__name__} has no knownness")
         x = self._obs(obs)
         a = self._actions(actions, x.shape[0], required=True)
+        if not self.uses_autograd:
+            return self._knownness(x, a)
         with torch.no_grad():
             return self._knownness(x, a)
 
@@ -137,10 +169,21 @@ class NoveltyModule(ABC):
         with torch.no_grad():
             self._observe(obs, actions if self.uses_actions else None)
 
-    def bonus_trusted(self, obs: torch.Tensor, actions: torch.Tensor | None) -> torch.Tensor:
-        """:meth:`bonus` on trusted inputs (as :meth:`observe_trusted`)."""
+    def bonus_trusted(
+        self, obs: torch.Tensor, actions: torch.Tensor | None, visits: np.ndarray | None = None
+    ) -> torch.Tensor:
+        """:meth:`bonus` on trusted inputs (as :meth:`observe_trusted`).
+
+        ``visits`` (optional, int64 ``(B,)``): for each row, the 0-based number of the
+        :meth:`observe` row it repeats (the DQN's replay numbers its transitions as the module
+        numbers its visits). A module may reuse work it did on that visit (CFN: the frozen
+        prior's outputs), checking that the stored visit holds exactly this row; the answer
+        is the bonus of the current state either way, never a stored bonus."""
         with torch.no_grad():
-            return self._bonus(obs, actions if self.uses_actions else None)
+            a = actions if self.uses_actions else None
+            if visits is None:
+                return self._bonus(obs, a)
+            return self._bonus_of_visits(obs, a, visits)
 
     def knownness_all_trusted(self, obs: torch.Tensor) -> torch.Tensor:
         """:meth:`knownness_all` on trusted inputs (as :meth:`observe_trusted`)."""
@@ -173,6 +216,13 @@ class NoveltyModule(ABC):
 
     @abstractmethod
     def _bonus(self, obs: torch.Tensor, actions: torch.Tensor | None) -> torch.Tensor: ...
+
+    def _bonus_of_visits(
+        self, obs: torch.Tensor, actions: torch.Tensor | None, visits: np.ndarray
+    ) -> torch.Tensor:
+        """:meth:`_bonus` of rows that repeat the visits ``visits`` (see :meth:`bonus_trusted`);
+        modules with per-visit work to reuse override it."""
+        return self._bonus(obs, actions)
 
     def _knownness(self, obs: torch.Tensor, actions: torch.Tensor) -> torch.Tensor:
         raise NotImplementedError  # pragma: no cover - guarded by has_knownness

@@ -47,8 +47,12 @@ normalises them with the current moments, so nothing is stale and no update runs
 outputs, its moments, the first priorities) is done in one batch by :meth:`CFN.flush`, which
 every reader (``bonus``, ``update``, ``f``, ``priorities``, ``state_dict``) calls first: an
 agent that observes one state per step and trains every 4 steps runs one forward pass of 4
-states instead of four of one. The buffer is FIFO with ``capacity`` items (A.4.2 uses
-``1e6``; its memory grows by doubling as it fills). CPU tensors.
+states instead of four of one. A caller that knows which visits its rows repeat (the DQN's
+replay numbers its transitions as this buffer numbers its visits) passes them to
+:meth:`~deep.novelty.NoveltyModule.bonus_trusted`: a row whose visit is still stored, with the
+same state bit for bit, reuses that visit's prior outputs, so a sampled batch's bonus runs the
+prior only on the new visits; ``f_hat`` always runs now. The buffer is FIFO with ``capacity``
+items (A.4.2 uses ``1e6``; its memory grows by doubling as it fills). CPU tensors.
 """
 
 from __future__ import annotations
@@ -167,32 +171,35 @@ class CFN(NoveltyModule):
         self._coins = torch.empty((0, self.d), dtype=torch.int8)
         self._prior_raw = torch.empty((0, self.d), dtype=torch.float32)
         self._n_updates = np.zeros(0, dtype=np.int64)
+        self._visit = np.zeros(0, dtype=np.int64)  # per slot: the number of the visit it holds
+        self._n_visits = 0  # rows observed so far (the next visit's number)
         self._ptr = 0
         self._size = 0
-        self._pending_obs: list[torch.Tensor] = []
-        self._pending_idx: list[np.ndarray] = []
-        self._pending_rows: list[np.ndarray] = []
+        self._pending_obs: list[torch.Tensor] = []  # visits not yet stored (see flush)
         self._n_pending = 0
 
     # -- buffer -----------------------------------------------------------------------------
 
     def __len__(self) -> int:
-        """Number of ``(state, coins)`` items in the CFN buffer."""
-        return self._size
+        """Number of ``(state, coins)`` items in the CFN buffer (pending visits included)."""
+        return min(self.capacity, self._size + self._n_pending)
 
     @property
     def n_updates(self) -> np.ndarray:
         """Per buffer item, the number of minibatches it was drawn in (a copy)."""
+        self.flush()
         return self._n_updates[: self._size].copy()
 
     @property
     def coins(self) -> torch.Tensor:
         """The stored coin-flip labels ``(len, d)``, float32 (a copy)."""
+        self.flush()
         return self._coins[: self._size].to(torch.float32)
 
     @property
     def states(self) -> torch.Tensor:
         """The stored states ``(len, *obs_shape)`` (a copy)."""
+        self.flush()
         return self._states[: self._size].clone()
 
     def _reserve(self, n: int) -> None:
@@ -209,7 +216,9 @@ class CFN(NoveltyModule):
         raw[: self._prior_raw.shape[0]] = self._prior_raw
         n_up = np.zeros(new, dtype=np.int64)
         n_up[:have] = self._n_updates
-        self._states, self._coins, self._n_updates = states, coins, n_up
+        visit = np.full(new, -1, dtype=np.int64)
+        visit[:have] = self._visit
+        self._states, self._coins, self._n_updates, self._visit = states, coins, n_up, visit
         self._prior_raw = raw
 
     # -- the network --------------------------------------------------------------------------
@@ -242,17 +251,21 @@ class CFN(NoveltyModule):
     # -- the interface ------------------------------------------------------------------------
 
     def _observe(self, obs: torch.Tensor, actions: torch.Tensor | None) -> None:
-        """Store ``(s, c)`` now; the network work of the visit (the prior's outputs and
-        moments, the initial priority) waits for :meth:`flush`, batched with the other visits
-        since the last flush (one forward pass for several steps)."""
-        n_all = obs.shape[0]
-        if n_all == 0:
-            return
-        self._pending_obs.append(obs.to(torch.float32, copy=True))  # every visit: moments
-        obs = self._pending_obs[-1]
-        if n_all > self.capacity:  # only the newest rows survive a FIFO buffer
-            obs = obs[-self.capacity :]
-        b = obs.shape[0]
+        """Keep a copy of the visited states; everything else waits for :meth:`flush`, batched
+        with the other visits since the last flush (one coin draw, one buffer write and one
+        forward pass for several steps)."""
+        if obs.shape[0]:
+            self._pending_obs.append(obs.to(torch.float32, copy=True))
+            self._n_pending += obs.shape[0]
+
+    def _store(self, x: torch.Tensor) -> tuple[np.ndarray, np.ndarray]:
+        """Write the visits ``x`` ``(n, *obs_shape)`` to the FIFO buffer with fresh coin flips
+        (only the newest ``capacity`` rows survive); returns their slots and the rows of ``x``
+        they hold."""
+        n_all = x.shape[0]
+        b = min(n_all, self.capacity)
+        rows = np.arange(n_all - b, n_all)
+        kept = x[n_all - b :]
         if self.zero_coins:
             coins = torch.zeros((b, self.d), dtype=torch.int8)
         else:
@@ -260,22 +273,24 @@ class CFN(NoveltyModule):
             coins.mul_(2).sub_(1)  # {0, 1} -> {-1, 1}
         self._reserve(min(self.capacity, self._size + b))
         start = self._ptr
+        visits = self._n_visits + rows
         if start + b <= self.capacity:  # contiguous: slices are cheaper than index lists
             idx = np.arange(start, start + b)
-            self._states[start : start + b] = obs
+            self._states[start : start + b] = kept
             self._coins[start : start + b] = coins
             self._n_updates[start : start + b] = 0
+            self._visit[start : start + b] = visits
         else:
             idx = (start + np.arange(b)) % self.capacity
             idx_t = torch.from_numpy(idx)
-            self._states[idx_t] = obs
+            self._states[idx_t] = kept
             self._coins[idx_t] = coins
             self._n_updates[idx] = 0
-        self._pending_idx.append(idx)
-        self._pending_rows.append(self._n_pending + np.arange(n_all - b, n_all))
-        self._n_pending += n_all
+            self._visit[idx] = visits
+        self._n_visits += n_all
         self._ptr = int((start + b) % self.capacity)
         self._size = min(self.capacity, self._size + b)
+        return idx, rows
 
     def flush(self) -> None:
         """Apply the pending visits: the prior's outputs on every visited state update its
@@ -285,29 +300,38 @@ class CFN(NoveltyModule):
         call it first, so none of them sees a stale state."""
         self._flush()
 
-    def _flush(self, extra: torch.Tensor | None = None) -> torch.Tensor | None:
+    def _flush(
+        self, extra: torch.Tensor | None = None, extra_slots: np.ndarray | None = None
+    ) -> torch.Tensor | None:
         """:meth:`flush`; with ``extra`` states, also return their ``f_phi`` ``(B, d)`` under
         the updated moments, from the same forward passes as the pending visits (one pass of
-        each network instead of two). ``None`` when nothing was pending."""
+        each network instead of two). ``extra_slots`` (with ``extra``): per row, the buffer
+        slot whose cached prior outputs are this row's, or -1 (:meth:`_cached_slots`); the
+        prior then runs only on the pending visits and the other rows. ``None`` when nothing
+        was pending."""
         if not self._n_pending:
             return None
-        x = torch.cat(self._pending_obs)
-        idx = np.concatenate(self._pending_idx)
-        rows = np.concatenate(self._pending_rows)
+        pending = self._pending_obs
+        x = pending[0] if len(pending) == 1 else torch.cat(pending)
         n_visits = x.shape[0]
-        self._pending_obs, self._pending_idx, self._pending_rows = [], [], []
-        self._n_pending = 0
-        # a buffer slot written twice since the last flush holds its last write
-        if len(idx) > 1:
-            _, first_of_reversed = np.unique(idx[::-1], return_index=True)
-            last = len(idx) - 1 - first_of_reversed
-            idx, rows = idx[last], rows[last]
-        if extra is not None:
-            x = torch.cat([x, extra])
+        self._pending_obs, self._n_pending = [], 0
+        raw_extra = miss = None
+        if extra is not None and extra_slots is not None and self.f_prior is not None:
+            # read before the pending visits are written (they may overwrite those slots)
+            raw_extra, miss = self._cached_raw(extra_slots)
+        idx, rows = self._store(x)
         with torch.no_grad():
             raw = None
+            if raw_extra is not None:
+                fresh = self.f_prior(x if miss is None else torch.cat([x, extra[miss]]))
+                if miss is not None:
+                    raw_extra[miss] = fresh[n_visits:]
+                raw = torch.cat([fresh[:n_visits], raw_extra])
+            if extra is not None:
+                x = torch.cat([x, extra])
             if self.f_prior is not None:
-                raw = self.f_prior(x)
+                if raw is None:
+                    raw = self.f_prior(x)
                 self.prior_stats.update(raw[:n_visits])
                 self._refresh_prior_norm()
                 self._prior_raw[torch.from_numpy(idx)] = raw[torch.from_numpy(rows)]
@@ -317,6 +341,53 @@ class CFN(NoveltyModule):
                 n = torch.ones(len(idx), dtype=f.dtype)  # never drawn: n_updates taken as 1
                 self.tree.update(idx, rules.cfn_priority(n, f_new, self.alpha).double().numpy())
         return None if extra is None else f[n_visits:]
+
+    def _cached_slots(self, x: torch.Tensor, visits: np.ndarray) -> np.ndarray:
+        """Per row of ``x``: the buffer slot of visit ``visits[i]`` when that slot still holds
+        it (a pending visit is not stored yet) and its stored state equals the row
+        bit for bit; otherwise -1. The FIFO buffer holds the newest ``len`` visits, the
+        newest at slot ``ptr - 1``."""
+        v = np.asarray(visits, dtype=np.int64).reshape(-1)
+        if self._size == 0:
+            return np.full(v.shape, -1, dtype=np.int64)
+        ok = (v >= self._n_visits - self._size) & (v < self._n_visits)
+        slots = np.where(ok, (self._ptr - (self._n_visits - v)) % self.capacity, 0)
+        ok &= self._visit[slots] == v
+        if ok.all():
+            ok = (self._states[torch.from_numpy(slots)] == x).flatten(1).all(1).numpy()
+        elif ok.any():
+            idx = torch.from_numpy(slots[ok])
+            ok[ok] = (self._states[idx] == x[torch.from_numpy(ok)]).flatten(1).all(1).numpy()
+        return np.where(ok, slots, -1)
+
+    def _cached_raw(self, slots: np.ndarray) -> tuple[torch.Tensor, torch.Tensor | None]:
+        """The cached raw prior outputs ``(B, d)`` of the rows with a slot (others are left
+        to fill) and the int64 positions of the rows without one (``None``: every row has
+        one)."""
+        hit = slots >= 0
+        if hit.all():
+            return self._prior_raw[torch.from_numpy(slots)], None
+        raw = torch.empty((len(slots), self.d), dtype=torch.float32)
+        if hit.any():
+            raw[torch.from_numpy(np.flatnonzero(hit))] = self._prior_raw[
+                torch.from_numpy(slots[hit])]
+        return raw, torch.from_numpy(np.flatnonzero(~hit))
+
+    def _bonus_of_visits(self, obs: torch.Tensor, actions: torch.Tensor | None,
+                         visits: np.ndarray) -> torch.Tensor:  # fmt: skip
+        """Eq. 3.4 of rows that repeat observed visits: the frozen prior's outputs of a
+        visit are computed once (:meth:`flush`) and reused here; ``f_hat`` runs now."""
+        if self.f_prior is None or len(visits) != obs.shape[0]:
+            return self._bonus(obs, actions)
+        x = obs.to(torch.float32)
+        slots = self._cached_slots(x, visits)
+        f = self._flush(x, slots)
+        if f is None:
+            raw, miss = self._cached_raw(slots)
+            if miss is not None:
+                raw[miss] = self.f_prior(x[miss])
+            f = self._f(x, raw)
+        return rules.cfn_bonus(f).to(obs.dtype)
 
     def priorities(self) -> np.ndarray:
         """Eq. 3.5's sampling priority of every buffer item ``(len,)`` (prioritized only)."""
@@ -336,9 +407,9 @@ class CFN(NoveltyModule):
         """Buffer indices of one minibatch: proportional to Eq. 3.5's priorities (sum-tree)
         when prioritized, else uniform; i.i.d., with replacement."""
         b = self.batch_size if batch_size is None else check_scalar_int(batch_size, "batch_size", 1)
+        self.flush()
         if self._size == 0:
             raise ValueError("cannot sample: the CFN buffer is empty")
-        self.flush()
         if self.tree is not None:
             return self.tree.sample(b)
         return self.rng.integers(0, self._size, size=b)
@@ -351,9 +422,9 @@ class CFN(NoveltyModule):
         batch's loss before the step and its mean Eq. 3.4 bonus), or ``None`` while the
         buffer is empty.
         """
+        self.flush()
         if self._size == 0:
             return None
-        self.flush()
         if indices is None:
             idx = self.sample_indices()
         else:
@@ -404,6 +475,8 @@ class CFN(NoveltyModule):
             "coins": self._coins[:n].clone(),
             "prior_raw": self._prior_raw[:n].clone(),
             "n_updates": self._n_updates[:n].copy(),
+            "visits": self._visit[:n].copy(),
+            "n_visits": self._n_visits,
             "ptr": self._ptr,
             "size": n,
             "tree": None if self.tree is None else self.tree.state_dict(),
@@ -427,15 +500,18 @@ class CFN(NoveltyModule):
         self._coins = torch.empty((0, self.d), dtype=torch.int8)
         self._prior_raw = torch.empty((0, self.d), dtype=torch.float32)
         self._n_updates = np.zeros(0, dtype=np.int64)
+        self._visit = np.zeros(0, dtype=np.int64)
         self._reserve(n)
         self._states[:n] = state["states"]
         self._coins[:n] = state["coins"]
         if self.f_prior is not None:
             self._prior_raw[:n] = state["prior_raw"]
         self._n_updates[:n] = state["n_updates"]
+        # a state saved before visits were numbered reuses no prior outputs (-1: none)
+        self._visit[:n] = state.get("visits", -1)
+        self._n_visits = int(state.get("n_visits", n))
         self._ptr, self._size = int(state["ptr"]), n
-        self._pending_obs, self._pending_idx, self._pending_rows = [], [], []
-        self._n_pending = 0
+        self._pending_obs, self._n_pending = [], 0
         if (state["tree"] is None) != (self.tree is None):
             raise ValueError("state and module disagree on prioritized")
         self._coin_gen.set_state(state["coin_generator"])

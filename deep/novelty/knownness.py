@@ -17,7 +17,9 @@ included) and answers
 
 (Eq. 5.8-5.9 and 5.6: :func:`tabular.rules.optimistic_d_min`, :func:`tabular.rules.knownness`),
 an upper bound of the exact knownness :math:`\kappa(x) = \beta(\min_{x' \in X} d(x, x'))` of the
-whole history (Eq. 5.10). Before anything is observed :math:`\hat\kappa = 0`. It is the same
+whole history (Eq. 5.10); the queries compute the two rules with their in-place numpy twins
+(:func:`_d_hat_numpy`, :func:`_kappa_numpy`: the same operations, the same numbers, tested bit
+for bit). Before anything is observed :math:`\hat\kappa = 0`. It is the same
 set and the same numbers as :class:`tabular.knownness.CoveringSet` fed the same vectors (the
 tests check it); this class adds the tensor interface, per-action queries and a faster
 nearest-neighbour search.
@@ -54,9 +56,9 @@ import torch
 from scipy.spatial import cKDTree
 from scipy.spatial.distance import cdist
 
-from tabular import rules
 from tabular.knownness import SCALE_DELTA, adaptive_scale
 
+from ._checks import NUMPY_FLOATS
 from ._encoding import ACTION_ENCODINGS, action_dim, check_bounds, features
 from ._options import bound, choice, count, flag, nonnegative, positive
 from .base import NoveltyModule
@@ -73,6 +75,42 @@ _HOST_DTYPES = {torch.float32: np.float32, torch.float64: np.float64, torch.floa
 #: The kd-tree is rebuilt when its unindexed tail exceeds max(TAIL_MIN, n // TAIL_FRACTION).
 TAIL_MIN = 256
 TAIL_FRACTION = 16
+
+#: Largest table of action features kept for the queries (``n_actions * action_dim`` entries:
+#: 8 MB); more one-hot actions than that build their features per query instead.
+_ACTION_TABLE_MAX = 1 << 20
+
+
+def _d_hat_numpy(d: np.ndarray, eps: float) -> np.ndarray:
+    r"""Eq. 5.8, :math:`\max\{d - \epsilon, 0\}`, in place on float64 distances ``d >= 0``
+    (overwritten and returned).
+
+    The numpy twin of :func:`tabular.rules.optimistic_d_min` for the query path: the same
+    operations in the same order on the same dtype, so the same numbers (the tests check it
+    bit for bit), without the rule's input classification and array-API dispatch, which cost
+    more than the arithmetic on a batch of 64. With ``eps = 0`` the rule is the identity on
+    ``d >= 0`` (``d - 0 = d`` exactly, ``inf`` included), and nothing is computed.
+    """
+    if eps:
+        np.subtract(d, eps, out=d)
+        np.maximum(d, 0.0, out=d)
+    return d
+
+
+def _kappa_numpy(d: np.ndarray, eps: float, d0: float, dtype: type = np.float64) -> np.ndarray:
+    r"""Eq. 5.9, :math:`\beta(\hat d_{\min}) = 1 / (1 + (\hat d_{\min} / d_0)^2)` at Eq. 5.8's
+    :math:`\hat d_{\min}` of float64 distances ``d >= 0`` (overwritten), answered in ``dtype``.
+
+    The numpy twin of ``rules.knownness(rules.optimistic_d_min(d, eps), d0)`` (then cast to
+    ``dtype``): the same float64 operations in the same order, computed in place in one buffer
+    and then cast (the tests check it bit for bit against the rules).
+    """
+    z = _d_hat_numpy(d, eps)
+    np.divide(z, d0, out=z)
+    np.multiply(z, z, out=z)
+    np.add(z, 1.0, out=z)
+    np.divide(1.0, z, out=z)
+    return z if dtype is np.float64 else z.astype(dtype)
 
 
 class Knownness(NoveltyModule):
@@ -109,6 +147,8 @@ class Knownness(NoveltyModule):
 
     uses_actions = True
     has_knownness = True
+    #: Numpy on host copies of the inputs throughout: no graph can form, no ``no_grad`` needed.
+    uses_autograd = False
 
     #: Constructor options and their checks (:mod:`deep.novelty._options`).
     OPTIONS = {"d0": positive, "eps": nonnegative, "action_scale": positive,
@@ -148,9 +188,17 @@ class Knownness(NoveltyModule):
         self.adaptive = flag(adaptive, "adaptive")
         self.rescale_every_batch = flag(rescale_every_batch, "rescale_every_batch")
         bounds = check_bounds(low, high, self.k, self.adaptive)
-        self.A = np.ones(self.dim)
+        scale = np.ones(self.dim)
         if bounds is not None:
-            self.A[: self.k] = 1.0 / (bounds[1] - bounds[0])
+            scale[: self.k] = 1.0 / (bounds[1] - bounds[0])
+        self._set_scale(scale)
+        # the features of each action (rows), for the queries; computed by the encoding itself
+        n_feat = self.n_actions * (self.dim - self.k)
+        self._action_table = (
+            self._features(torch.zeros(self.n_actions, self.k, dtype=torch.float64),
+                           torch.arange(self.n_actions))[:, self.k :].copy()
+            if n_feat <= _ACTION_TABLE_MAX else None
+        )  # fmt: skip
         self._lo = np.full(self.k, np.inf)
         self._hi = np.full(self.k, -np.inf)
         self.n_observed = 0
@@ -180,10 +228,39 @@ class Knownness(NoveltyModule):
         return features(obs, actions, self.n_actions, self.action_scale, self.action_encoding)
 
     def _scaled(self, obs: torch.Tensor, actions: torch.Tensor) -> np.ndarray:
-        """``A x`` of each pair ``(B, dim)``, in one pass (the same numbers as
-        ``_features(obs, actions) * A``: ``A`` is 1 on the action features)."""
-        return features(obs, actions, self.n_actions, self.action_scale, self.action_encoding,
-                        scale=self.A[: self.k])  # fmt: skip
+        """``A x`` of each pair ``(B, dim)``, float64 (trusted inputs).
+
+        The same numbers as ``_features(obs, actions) * A`` (``A`` is 1 on the action
+        features): the state features are the observations cast to float64 and multiplied by
+        ``A`` (skipped where ``A`` is exactly 1, which leaves every float unchanged), the
+        action features are rows of the table :func:`~deep.novelty._encoding.features` built
+        for every action; one output array, no intermediate copies.
+        """
+        if self._action_table is None:
+            return features(obs, actions, self.n_actions, self.action_scale,
+                            self.action_encoding, scale=self._state_scale)  # fmt: skip
+        if obs.is_cpu and obs.dtype in NUMPY_FLOATS:
+            s = (obs.detach() if obs.requires_grad else obs).numpy()
+        else:  # bfloat16 (numpy has none) or another device
+            s = obs.detach().to(device="cpu", dtype=torch.float64).numpy()
+        a = (actions if actions.is_cpu else actions.cpu()).numpy()
+        b, k = s.shape[0], self.k
+        if s.ndim != 2:
+            s = s.reshape(b, k)
+        y = np.empty((b, self.dim))
+        if self._state_scale is None:
+            y[:, :k] = s
+        else:
+            np.multiply(s, self._state_scale, out=y[:, :k])
+        y[:, k:] = self._action_table.take(a, axis=0)  # take: a third of indexing's cost
+        return y
+
+    def _set_scale(self, scale: np.ndarray) -> None:
+        """Set the metric's diagonal ``A`` (and ``_state_scale``: ``A`` on the state features,
+        ``None`` where it is exactly 1, which multiplies nothing)."""
+        self.A = scale
+        state = scale[: self.k]
+        self._state_scale = None if bool(np.all(state == 1.0)) else state.copy()
 
     def rescale(self) -> None:
         """Adaptive only: set ``A`` from the state ranges observed so far (appendix C.2)."""
@@ -192,7 +269,7 @@ class Knownness(NoveltyModule):
         new = self.A.copy()
         new[: self.k] = adaptive_scale(self._lo, self._hi, self.delta)
         if not np.array_equal(new, self.A):
-            self.A = new
+            self._set_scale(new)
             self._tree, self._n_tree = None, 0  # distances changed: re-index
 
     def _append(self, x: np.ndarray) -> None:
@@ -258,23 +335,23 @@ class Knownness(NoveltyModule):
 
     # -- queries ----------------------------------------------------------------------------
 
-    def _kappa(self, y: np.ndarray) -> np.ndarray:
-        """Eq. 5.9's knownness of scaled pairs ``y = A x`` ``(B, dim)``."""
-        d_hat = rules.optimistic_d_min(self._nearest(y), self.eps)  # Eq. 5.8
-        return rules.knownness(d_hat, self.d0)  # Eq. 5.9 (Eq. 5.6 at d_hat)
+    def _kappa(self, y: np.ndarray, dtype: type = np.float64) -> np.ndarray:
+        """Eq. 5.9's knownness (Eq. 5.6 at Eq. 5.8's ``d_hat``) of scaled pairs ``y = A x``
+        ``(B, dim)``, in ``dtype`` (:func:`_kappa_numpy`, the rules' twin)."""
+        return _kappa_numpy(self._nearest(y), self.eps, self.d0, dtype)
 
     def _knownness(self, obs: torch.Tensor, actions: torch.Tensor) -> torch.Tensor:
-        kappa = self._kappa(self._scaled(obs, actions))
-        if obs.dtype in _HOST_DTYPES:  # numpy's cast: a microsecond against torch's five
-            return torch.from_numpy(kappa.astype(_HOST_DTYPES[obs.dtype], copy=False))
-        return torch.from_numpy(kappa).to(obs.dtype)
+        host = _HOST_DTYPES.get(obs.dtype)
+        if host is not None:  # numpy's cast: a microsecond against torch's five
+            return torch.from_numpy(self._kappa(self._scaled(obs, actions), host))
+        return torch.from_numpy(self._kappa(self._scaled(obs, actions))).to(obs.dtype)
 
     def d_min_hat(self, obs: torch.Tensor, actions: torch.Tensor) -> torch.Tensor:
         """Eq. 5.8's ``max(d(x, covering set) - eps, 0)`` of each pair, scaled metric
         (``inf`` before anything is observed), float64 ``(B,)``."""
         x = self._obs(obs)
         y = self._scaled(x, self._actions(actions, x.shape[0], required=True))
-        return torch.from_numpy(rules.optimistic_d_min(self._nearest(y), self.eps))
+        return torch.from_numpy(_d_hat_numpy(self._nearest(y), self.eps))
 
     def _bonus(self, obs: torch.Tensor, actions: torch.Tensor | None) -> torch.Tensor:
         if actions is None:
@@ -301,7 +378,7 @@ class Knownness(NoveltyModule):
             raise ValueError(f"A must have shape ({self.dim},) and be 1 on the action features, "
                              f"got {scale.tolist()}")  # fmt: skip
         self._pts, self._n = pts.copy(), pts.shape[0]
-        self.A = scale.copy()
+        self._set_scale(scale.copy())
         self._lo = np.asarray(state["lo"], dtype=np.float64).copy()
         self._hi = np.asarray(state["hi"], dtype=np.float64).copy()
         self.n_observed = int(state["n_observed"])

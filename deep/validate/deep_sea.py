@@ -272,8 +272,6 @@ class _Stop(Exception):
 
 
 _LOCAL = threading.local()
-_LOCK = threading.Lock()
-_USERS = 0
 
 
 class DeepSeaEnv(gymnasium.Env):
@@ -360,24 +358,17 @@ class DeepSeaEnv(gymnasium.Env):
 
 @contextlib.contextmanager
 def _registered(log: _Log) -> Iterator[None]:
-    """Register :data:`ENV_NAME` (reference-counted) and route this thread's environments to
-    ``log``; the registry is as before once the last user leaves."""
-    global _USERS
-    from deep.envs import ENVIRONMENTS
+    """Register :data:`ENV_NAME` (:func:`deep.envs.registered`: reference-counted) and route
+    this thread's environments to ``log``; the registry is as before once the last user
+    leaves."""
+    from deep.envs import registered
 
-    with _LOCK:
-        if _USERS == 0:
-            ENVIRONMENTS[ENV_NAME] = DeepSeaEnv
-        _USERS += 1
-    _LOCAL.log = log
-    try:
-        yield
-    finally:
-        _LOCAL.log = None
-        with _LOCK:
-            _USERS -= 1
-            if _USERS == 0:
-                ENVIRONMENTS.pop(ENV_NAME, None)
+    with registered(ENV_NAME, DeepSeaEnv):
+        _LOCAL.log = log
+        try:
+            yield
+        finally:
+            _LOCAL.log = None
 
 
 # --------------------------------------------------------------------------------------------

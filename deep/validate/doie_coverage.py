@@ -118,7 +118,7 @@ from typing import Any
 
 import numpy as np
 
-from deep.envs import ENVIRONMENTS, PointMaze
+from deep.envs import PointMaze, registered
 
 from .base import Experiment, Verdict, register
 from .stats import Criterion, minimum_detectable_effect
@@ -252,8 +252,6 @@ class _Trace:
 
 
 _LOCAL = threading.local()
-_LOCK = threading.Lock()
-_USERS = 0
 
 
 class TracedPointMaze(PointMaze):
@@ -294,22 +292,15 @@ class TracedPointMaze(PointMaze):
 
 @contextlib.contextmanager
 def _traced(trace: _Trace) -> Iterator[None]:
-    """Register :data:`TRACED_ENV` (reference-counted) and route this thread's maze to
-    ``trace``; the registry is restored when the last user leaves."""
-    global _USERS
-    with _LOCK:
-        if _USERS == 0:
-            ENVIRONMENTS[TRACED_ENV] = TracedPointMaze
-        _USERS += 1
-    _LOCAL.trace = trace
-    try:
-        yield
-    finally:
-        _LOCAL.trace = None
-        with _LOCK:
-            _USERS -= 1
-            if _USERS == 0:
-                ENVIRONMENTS.pop(TRACED_ENV, None)
+    """Register :data:`TRACED_ENV` (:func:`deep.envs.registered`: reference-counted) and
+    route this thread's maze to ``trace``; the registry is restored when the last user
+    leaves."""
+    with registered(TRACED_ENV, TracedPointMaze):
+        _LOCAL.trace = trace
+        try:
+            yield
+        finally:
+            _LOCAL.trace = None
 
 
 # --------------------------------------------------------------------------------------------

@@ -25,21 +25,22 @@ changing any fixed point up to that scale.
 :class:`tabular.empirical.EmpiricalModel`; ``B`` the frozen bonus table; ``K`` the knownness
 table; :func:`tabular.backups.optimistic_value_iteration` is ``ovi``):
 
-========  =========================================  ============================================
-rule      deep target (:func:`deep.targets.target`)  tabular fixed point on ``(P_hat, R_hat)``
-========  =========================================  ============================================
+========  ==========================================  ===========================================
+rule      deep target (:func:`deep.targets.target`)   tabular fixed point on ``(P_hat, R_hat)``
+========  ==========================================  ===========================================
 plain     ``r + gamma max_a' Q(s', a')`` (Eq. 2.5)    ``ovi(method="empirical")``:
-                                                     ``Q = R_hat + gamma P_hat V``
+                                                      ``Q = R_hat + gamma P_hat V``
 bbe       ``r + kappa B(s, a) + gamma V(s')``         ``ovi(method="mbie-eb", bonus=kappa * B)``:
-          (Eq. 2.7)                                  ``Q = R_hat + kappa B + gamma P_hat V``
-                                                     (the MBIE-EB backup with that bonus)
+          (Eq. 2.7)                                   ``Q = R_hat + kappa B + gamma P_hat V``
+                                                      (the MBIE-EB backup with that bonus)
 vmi       ``r + gamma (w V_MAX + (1 - w) V(s'))``,    ``ovi(method="vmi", weight=w)``:
           ``w = vmi_weight(kappa, B, gamma, V_MAX)``  ``Q = R_hat + gamma (w V_MAX
           (Eq. 6.4-6.5)                               + (1 - w) P_hat V)``
-doie      ``r + gamma max_a' Q+(s', a')``,            not a method of ``ovi``: :func:`doie_fixed
-          ``Q+ = K Q + (1 - K) V_MAX`` (Eq. 5.1-5.2)  _point`, ``Q = R_hat + gamma P_hat V+``,
-                                                     ``V+(s) = max_a Q+(s, a)``
-========  =========================================  ============================================
+doie      ``r + gamma max_a' Q+(s', a')``,            not a method of ``ovi``:
+          ``Q+ = K Q + (1 - K) V_MAX`` (Eq. 5.1-5.2)  :func:`doie_fixed_point`,
+                                                      ``Q = R_hat + gamma P_hat V+``,
+                                                      ``V+(s) = max_a Q+(s, a)``
+========  ==========================================  ===========================================
 
 Why the left column converges to the right one: with a squared loss over the whole dataset, a
 network that can represent any table (one-hot inputs) minimises it at the per-pair mean of the

@@ -31,15 +31,8 @@ from sphinx.application import Sphinx
 ROOT = Path(__file__).resolve().parents[2]
 KERNEL = "python3"
 
-_FINGERPRINTED = ("its file is fingerprinted by the validation records (deep.validate.runner): "
-                  "a changed byte would invalidate the committed full profiles")  # fmt: skip
 #: Object name -> why its docstring, invalid reStructuredText, is not fixed in its file.
-VERBATIM_DOCSTRINGS: dict[str, str] = {
-    "tabular.rules": _FINGERPRINTED + " (a table cell overruns its column)",
-    "deep.novelty.base": _FINGERPRINTED + " (a role split across table rows)",
-    "deep.replay.Batch": _FINGERPRINTED + " (``*obs_shape`` reads as emphasis)",
-    "deep.validate.fitted_q": _FINGERPRINTED + " (a table cell overruns its column)",
-}  # fmt: skip
+VERBATIM_DOCSTRINGS: dict[str, str] = {}
 _ORIGINAL: dict[str, list[str]] = {}
 
 

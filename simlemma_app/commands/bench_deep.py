@@ -10,8 +10,9 @@
   plain torch running only the networks of one cycle of 4 steps, for plain DQN and for DQN +
   CFN, on fixed tensors of the same shapes with the same optimisers. Their ratio is the
   ceiling of the loops' ratio. Targets: DQN + CFN at least 0.7x the plain DQN's steps per
-  second (issue 19; the bare cycles put the ceiling near 0.5x on the benchmark machine, so
-  this row reports how far the target is out of reach), that ratio at least 0.9 of the bare
+  second (issue 19; the bare cycles put the ceiling near 0.5-0.6x on the benchmark machine:
+  the CFN update alone costs about half a DQN update, so this row reports how far the target
+  is out of reach), that ratio at least 0.9 of the bare
   ceiling (the loop adds no more to CFN than to plain DQN), plain DQN at least 1.5x SB3's,
   and the CFN loop's own overhead, ``1 - networks / total``, where ``networks`` is the time
   inside the networks' forward, backward and optimizer steps (``timings["networks"]``).
@@ -55,14 +56,15 @@ def _bare_cycles(obs_dim: int, n_actions: int, d: int = 20) -> dict[str, Any]:
 
     * ``"plain"``: 4 greedy forward passes of one state, the double-DQN targets (target and
       online networks on the next states) and one DQN update;
-    * ``"cfn"``: the same, plus the sampled batch's bonus (the frozen prior and ``f_hat`` on
-      the batch and the 4 new states, as :meth:`deep.novelty.CFN.bonus` runs them) and one
-      CFN update;
-    * ``"cfn, prior cached"``: ``"cfn"`` without the prior's forward pass, as if its outputs
-      for the batch's states were cached (the prior is frozen).
+    * ``"cfn"``: the same, plus the sampled batch's bonus as the loop computes it (the frozen
+      prior on the 4 new states only: the batch's rows reuse their visits' prior outputs,
+      :meth:`deep.novelty.NoveltyModule.bonus_trusted`; ``f_hat`` on the batch and the 4
+      new states) and one CFN update;
+    * ``"cfn, prior on the batch"``: ``"cfn"`` with the prior run on the batch as well (the
+      loop before it reused the prior's outputs), for reference.
 
-    Their ratio of times is the ceiling of the loop's ratio: no loop runs these networks
-    faster than plain torch does."""
+    The ratio of ``"plain"`` to ``"cfn"`` is the ceiling of the loops' ratio: no loop runs
+    these networks faster than plain torch does."""
     import torch
     from torch import nn
 
@@ -103,16 +105,17 @@ def _bare_cycles(obs_dim: int, n_actions: int, d: int = 20) -> dict[str, Any]:
     def cfn() -> None:
         plain()
         with torch.no_grad():
+            prior_new = f_prior(x_bonus[:EVERY])
+            (f_hat(x_bonus) + torch.cat([prior_new, prior_x])).pow(2).mean(1).sqrt()
+        cfn_update()
+
+    def cfn_uncached() -> None:
+        plain()
+        with torch.no_grad():
             (f_hat(x_bonus) + f_prior(x_bonus)).pow(2).mean(1).sqrt()
         cfn_update()
 
-    def cfn_cached() -> None:
-        plain()
-        with torch.no_grad():
-            (f_hat(x_bonus) + prior_x[0]).pow(2).mean(1).sqrt()
-        cfn_update()
-
-    return {"plain": plain, "cfn": cfn, "cfn, prior cached": cfn_cached}
+    return {"plain": plain, "cfn": cfn, "cfn, prior on the batch": cfn_uncached}
 
 
 def _sb3_dqn(config: Any) -> Any:
@@ -207,12 +210,13 @@ def _loop_speed(rep: Any, quick: bool, k: int) -> None:
                  f"the {'plain' if name == 'plain' else 'CFN'} loop takes {loop * 1e3:.2f} ms "
                  f"per 4 steps = {loop / bare_best[name]:.2f}x")  # fmt: skip
     ceiling = bare_best["plain"] / bare_best["cfn"]
-    ceiling_cached = bare_best["plain"] / bare_best["cfn, prior cached"]
+    ceiling_uncached = bare_best["plain"] / bare_best["cfn, prior on the batch"]
     ratio = sps["cfn"] / sps["plain"]
     rep.target(
         f"DQN + CFN >= {TARGETS['cfn_over_plain']:g}x the plain DQN's steps/s (batch 64, MLP "
         f"2x256, updates every 4 steps, one core; plain {sps['plain']:,.0f} steps/s; the bare "
-        f"networks allow at most {ceiling:.2f}x, {ceiling_cached:.2f}x with the prior cached)",
+        f"networks allow at most {ceiling:.2f}x; {ceiling_uncached:.2f}x running the prior on "
+        "the batch)",
         f"{ratio:.2f}x ({sps['cfn']:,.0f} steps/s)", ratio >= TARGETS["cfn_over_plain"], quick,
     )  # fmt: skip
     rep.target(
@@ -270,7 +274,7 @@ def _knownness(rep: Any, quick: bool, k: int) -> None:
             mods[method].knownness(q_obs, q_acts)  # builds the index
         # the floor: scipy's cKDTree.query alone, on the same scaled points and queries
         mod = mods["kdtree"]
-        tree = cKDTree(mod.points * mod.A)
+        tree = cKDTree(mod.points * mod.A, balanced_tree=False)  # as the module builds it
         y = mod.features(q_obs, q_acts) * mod.A
         times: dict[str, list[float]] = {"kdtree": [], "cdist": [], "floor": []}
         for _ in range(k):  # interleaved: A B C A B C
