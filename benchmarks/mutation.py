@@ -111,6 +111,16 @@ SITES: dict[str, Site] = {
                                                       "run": _VALIDATE_CALLS}),
     "deep/validate/cfn_counts.py": Site(functions={"random_trajectory": _VALIDATE_CALLS,
                                                    "run": _VALIDATE_CALLS}),
+    # issue 19: the numpy twins of Eq. 5.8-5.9 on the knownness query path, and CFN's reuse of
+    # its frozen prior's outputs (Eq. 3.4 from cached rows)
+    "deep/novelty/knownness.py": Site(functions={
+        "_d_hat_numpy": M.FORMULA, "_kappa_numpy": M.FORMULA, "Knownness._kappa": M.CALL_SITE,
+        "Knownness._knownness": M.CALL_SITE, "Knownness.d_min_hat": M.CALL_SITE,
+        "Knownness._bonus": M.FORMULA}),
+    "deep/novelty/cfn.py": Site(functions={
+        "CFN._prior": M.FORMULA, "CFN._f": M.FORMULA, "CFN._cached_slots": M.FORMULA,
+        "CFN._cached_raw": M.FORMULA, "CFN._bonus_of_visits": M.FORMULA,
+        "CFN._bonus": M.FORMULA, "CFN._flush": M.CALL_SITE}),
 }  # fmt: skip
 
 #: The test files traced for coverage: every file that imports a mutation site (the CLI,
@@ -130,6 +140,7 @@ TRACED_TESTS = (
     "tests/test_mutation_killers.py", "tests/test_measured_fingerprint.py",
     "tests/test_mutation_killers_2.py", "tests/test_mutation_killers_3.py",
     "tests/test_inputs_rules.py", "tests/test_inputs_deep.py", "tests/test_inputs_configs.py",
+    "tests/test_cfn_prior_cache.py", "tests/test_knownness_bitwise.py",
 )  # fmt: skip
 
 # Reasons shared by several rows of EQUIVALENT.
@@ -520,6 +531,24 @@ EQUIVALENT: tuple[tuple[str, str, str, str], ...] = (
      "order changes, as between the compiled and the numpy paths (3,000 "
      "random rows against exact Fraction values: within 4.2 ulps, the unmutated kernel within "
      "3.8; the tests compare the paths to 1e-12)"),
+    # CFN._cached_slots: a negative slot means "not cached" wherever it is read (_cached_raw's
+    # hit = slots >= 0), and a slot is used only after two checks, its visit number and its
+    # stored state bit for bit
+    ("deep/novelty/cfn.py", "v = np.asarray(visits, dtype=np.int64).reshape(-1)", "1  =>  2",
+     "numpy's reshape takes any negative size as the one inferred dimension (numpy 2.x): "
+     "reshape(-2) is reshape(-1)"),
+    ("deep/novelty/cfn.py", "return np.full(v.shape, -1, dtype=np.int64)", "1  =>  2",
+     "-2 instead of -1 for 'no cached slot' (an empty buffer): the only reader, _cached_raw, "
+     "tests slots >= 0, so both mean a miss"),
+    ("deep/novelty/cfn.py", "return np.where(ok, slots, -1)", "1  =>  2",
+     "-2 instead of -1 for 'no cached slot': the only reader, _cached_raw, tests slots >= 0, "
+     "so both mean a miss"),
+    ("deep/novelty/cfn.py", "ok = (v >= self._n_visits - self._size) & (v < self._n_visits)",
+     "v < self._n_visits  =>  v <= self._n_visits",
+     "admits v = n_visits, a visit not made yet, which maps to slot ptr; the next line's test "
+     "_visit[slots] == v then rejects it, since that slot holds visit n_visits - capacity "
+     "(a full buffer) or -1 (never written), and every stored visit number is below "
+     "n_visits"),
 )  # fmt: skip
 
 

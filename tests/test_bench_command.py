@@ -77,3 +77,41 @@ def test_the_memory_run_reports_its_own_peak_not_its_parents():
     assert len(own) == 1 and own[0] < 300 * 1024, err
     assert usage.ru_maxrss > 400 * 1024  # the inherited figure the benchmark no longer uses
     assert ballast.sum() > 0
+
+
+def test_the_commands_read_a_copy_of_the_committed_records(tmp_path):
+    # The commands section times 'check' and 'figures' as they run in the checkout: with the
+    # committed full-profile records, copied (the checkout is never written), so the
+    # validate-* figures do not train their quick profiles first.
+    import filecmp
+
+    committed = sorted(p.parent.name for p in bench._CHECKOUT.glob("results/validate/*/full")
+                       if (p / "summary.json").is_file())  # fmt: skip
+    assert bench._stage_committed_records(str(tmp_path)) == committed
+    for name in committed:
+        ours = tmp_path / "results" / "validate" / name / "full"
+        theirs = bench._CHECKOUT / "results" / "validate" / name / "full"
+        files = sorted(f.relative_to(theirs) for f in theirs.rglob("*") if f.is_file())
+        assert files and files == sorted(f.relative_to(ours) for f in ours.rglob("*")
+                                         if f.is_file()), name  # fmt: skip
+        assert all(filecmp.cmp(ours / f, theirs / f, shallow=False) for f in files), name
+        assert ours.resolve() != theirs.resolve()
+
+
+@pytest.mark.parametrize("threads, break_even, entries, expected", [
+    (2, 1 << 20, 4_000_000, "ran in parallel (break-even 1,048,576 entries in this process)"),
+    (2, 1 << 22, 4_000_000, "ran serially: this process measured its break-even at 4,194,304 "
+                            "entries, above this input's 4,000,000"),
+    (2, 1 << 20, 160_000, "ran serially (below 1,048,576 entries)"),
+    (1, 1 << 20, 4_000_000, "ran serially (one numba thread)"),
+])  # fmt: skip
+def test_the_dense_row_says_whether_its_kernel_ran_in_parallel(threads, break_even, entries,
+                                                               expected, monkeypatch):
+    # The "numba 2 threads" row times whatever path the launch took; when this process's
+    # break-even measurement came out above the input, the row must say it ran serially.
+    pytest.importorskip("numba")
+    from tabular import _kernels as K
+
+    monkeypatch.setattr(K, "_parallel_min", break_even)
+    monkeypatch.setattr(K, "n_threads", lambda: threads)
+    assert bench._parallel_note(entries, 4_000) == expected

@@ -14,6 +14,9 @@ import itertools
 
 import numpy as np
 import pytest
+from _exact import EPS
+from _exact import atol as _atol
+from _exact import v_star_by_enumeration as _exact_v_star
 from hypothesis import given
 from hypothesis import strategies as st
 
@@ -24,24 +27,9 @@ from tabular import certified as cert
 
 METHODS = ("auto", "vi", "vi-bounds", "mpi", "pi")
 CONCRETE = ("vi", "vi-bounds", "mpi", "pi")
-EPS = np.finfo(np.float64).eps
 TOL = 1e-8
 
 small_mdps = mdps(max_states=4, max_actions=3)
-
-
-def _atol(m: MDP) -> float:
-    """Rounding allowance for values of ``m``: ``64 * S * eps * (1 + max|R|) / (1 - gamma)``."""
-    return 64 * m.n_states * EPS * (1.0 + np.max(np.abs(m.R))) / (1.0 - m.gamma)
-
-
-def _exact_v_star(m: MDP) -> np.ndarray:
-    """``max`` over every deterministic stationary policy of its exact value (plain numpy)."""
-    S, A, _ = m.P.shape
-    pols = np.array(list(itertools.product(range(A), repeat=S)))
-    rows = np.arange(S)
-    values = np.linalg.solve(np.eye(S) - m.gamma * m.P[rows, pols], m.R[rows, pols][..., None])
-    return values[..., 0].max(axis=0)
 
 
 def _dense(S: int, A: int, gamma: float, seed: int) -> MDP:

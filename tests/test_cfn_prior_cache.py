@@ -114,3 +114,35 @@ def test_replay_numbers_transitions_in_insertion_order() -> None:
     b = r.all()
     assert b.ids.tolist() == [4, 5, 2, 3]  # slots 0-1 overwritten by the 5th and 6th adds
     np.testing.assert_array_equal(b.obs.numpy(), x[b.ids])
+
+
+def test_f_is_f_hat_plus_the_normalised_prior() -> None:
+    # Sec. 3.1.5: f_phi = f_hat + (f_prior - mu) / sigma, mu and sigma the moments of the prior's
+    # outputs over every observed state (computed here from those outputs, independently of the
+    # module's running statistics). f_hat is trained a few steps first so it is not zero.
+    x = _rows(30)
+    m = _module(capacity=64)
+    _observe_steps(m, x, 4)
+    for _ in range(5):
+        m.update()
+    y = _rows(7, seed=2)
+    with torch.no_grad():
+        raw = m.f_prior(x).double()
+        mu, var = raw.mean(0), raw.var(0, unbiased=False)
+        want = m.f_hat(y).double() + (m.f_prior(y).double() - mu) / torch.sqrt(var + 1e-12)
+    torch.testing.assert_close(m.f(y).double(), want, rtol=1e-4, atol=1e-5)
+    visits = np.array([29, 3, 17])
+    expected = torch.sqrt((m.f(x[visits]).double() ** 2).mean(1))  # Eq. 3.4 from f
+    torch.testing.assert_close(m.bonus_trusted(x[visits], None, visits).double(), expected,
+                               rtol=1e-5, atol=0.0)  # fmt: skip
+
+
+def test_a_one_slot_buffer_reuses_its_slot_and_computes_the_rest() -> None:
+    # capacity 1: the storage has a single row, so a row without a cached slot must never be
+    # looked up at another index
+    x = _rows(3)
+    m = _module(capacity=1)
+    _observe_steps(m, x, 1)
+    visits = np.array([0, 2, 1, 7])  # overwritten, stored, overwritten, never made
+    torch.testing.assert_close(m.bonus_trusted(x[[0, 2, 1, 2]], None, visits),
+                               m.bonus_trusted(x[[0, 2, 1, 2]], None), rtol=1e-6, atol=0.0)

@@ -12,23 +12,15 @@ compute.
 
 from __future__ import annotations
 
-import itertools
-
 import numpy as np
 import pytest
+from _exact import atol as _atol
+from _exact import v_star_by_enumeration as _exact_v_star
 
 import tabular as tb
 from simlemma_app.commands.bench_solvers import TIGHT_ERROR, TIGHT_TOL, dense_model
 from tabular import MDP, iteration, optimistic, solve, solvers
 from tabular import certified as cert
-
-EPS = np.finfo(np.float64).eps
-
-
-def _atol(m: MDP) -> float:
-    """Rounding allowance: ``64 * S * eps * (1 + max|R|) / (1 - gamma)`` (as
-    ``tests/test_certified.py``)."""
-    return 64 * m.n_states * EPS * (1.0 + np.max(np.abs(m.R))) / (1.0 - m.gamma)
 
 
 def _ring(S: int, gamma: float, seed: int = 0) -> MDP:
@@ -55,15 +47,6 @@ def _v_star_numpy(m: MDP) -> np.ndarray:
         v, pi = q.max(axis=1), new
     rows = np.arange(S)
     return np.linalg.solve(np.eye(S) - g * P[rows, pi], R[rows, pi])
-
-
-def _brute_v_star(m: MDP) -> np.ndarray:
-    """``max`` over every deterministic policy of its exact value (plain numpy)."""
-    S, A, _ = m.P.shape
-    pols = np.array(list(itertools.product(range(A), repeat=S)))
-    rows = np.arange(S)
-    values = np.linalg.solve(np.eye(S) - m.gamma * m.P[rows, pols], m.R[rows, pols][..., None])
-    return values[..., 0].max(axis=0)
 
 
 def _work(res: tb.CertifiedResult, S: int, A: int) -> float:
@@ -98,7 +81,7 @@ def test_tight_answers_of_auto_on_tiny_rings_are_within_tol_of_brute_force(S, ga
     m = _ring(S, gamma, seed=S)
     res = solve(m, tol=tol)
     assert res.method == "pi" and res.error_bound <= tol
-    assert np.max(np.abs(res.v - _brute_v_star(m))) <= tol + _atol(m)
+    assert np.max(np.abs(res.v - _exact_v_star(m))) <= tol + _atol(m)
 
 
 # ------------------------------------------------------------------------------------------
@@ -305,4 +288,4 @@ def test_a_nearly_deterministic_initial_policy_is_evaluated_by_its_weights(monke
     monkeypatch.setattr(solvers, "_evaluate_actions", lambda *a: calls.append(1) or real(*a))
     res = tb.policy_iteration(m, policy0=policy0, max_iter=1_000)
     assert res.iterations == len(calls) + 1  # every evaluation after the first is gathered
-    np.testing.assert_allclose(res.v, _brute_v_star(m), rtol=0, atol=_atol(m))
+    np.testing.assert_allclose(res.v, _exact_v_star(m), rtol=0, atol=_atol(m))

@@ -14,6 +14,7 @@ from fractions import Fraction
 
 import numpy as np
 import pytest
+from _exact import atol as _atol
 from hypothesis import given
 from hypothesis import strategies as st
 from hypothesis.extra.numpy import arrays
@@ -89,12 +90,6 @@ def option_models(draw, max_states=5, max_options=3):
     P = draw(transitions(S, n_opt)) * (gamma * scale)[..., None]
     R = draw(arrays(np.float64, (S, n_opt), elements=signed_unit))
     return OptionModel(P, R, gamma)
-
-
-def _atol(m: MDP | OptionModel) -> float:
-    """Rounding allowance for values of ``m``: ``64 * S * eps * (1 + max|R|) / (1 - gamma)``."""
-    scale = (1.0 + np.max(np.abs(m.R))) / (1.0 - m.gamma)
-    return 64 * m.n_states * np.finfo(np.float64).eps * scale
 
 
 def _all_deterministic_values(P, R, discount) -> np.ndarray:

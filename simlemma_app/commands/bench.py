@@ -21,7 +21,8 @@ Cases:
 * ``explore``: the command 'simlemma explore --env riverswim --agents <all six> --steps 5000
   --seeds 20 --jobs 2' (wall time, and MBIE's time per step against Q-learning's).
 * ``solve``: tabular.solve against pymdptoolbox, both to the same certified sup-norm error.
-* ``commands``: 'simlemma check' (quick profile) and 'simlemma figures', wall time.
+* ``commands``: 'simlemma check' (quick profile) and 'simlemma figures', wall time, reading
+  the committed validation records as in the checkout; the figures also in an empty directory.
 * ``threads``: the measured serial/parallel break-even of the compiled kernels.
 * ``deep``: the deep-RL layer on one torch thread: plain DQN, DQN + CFN and stable-
   baselines3's DQN in steps per second, beside the bare torch networks of one
@@ -38,6 +39,7 @@ from __future__ import annotations
 import argparse
 import json
 import os
+import shutil
 import subprocess
 import sys
 import tempfile
@@ -131,6 +133,23 @@ def _numba_threads() -> int | None:
     return int(numba.get_num_threads())
 
 
+def _parallel_note(entries: int, n_rows: int) -> str:
+    """How the compiled kernels ran an input of ``entries`` entries in this process: in
+    parallel chunks, or serially (and why), from the break-even this process measured
+    (``tabular._kernels.chunks``; a transient load during that measurement can put it above
+    the input, and the "threads" row then times the serial kernel)."""
+    from tabular import _kernels as K
+
+    if K.chunks(entries, n_rows) > 1:
+        return f"ran in parallel (break-even {K.parallel_min():,} entries in this process)"
+    if K.n_threads() < 2:
+        return "ran serially (one numba thread)"
+    if entries < K.CALIBRATE_FROM:
+        return f"ran serially (below {K.CALIBRATE_FROM:,} entries)"
+    return (f"ran serially: this process measured its break-even at {K.parallel_min():,} "
+            f"entries, above this input's {entries:,}")
+
+
 class _OneThread:
     """Context: numba kernels run with one thread (``numba.set_num_threads(1)``)."""
 
@@ -203,7 +222,8 @@ def _dense(rep: _Report, quick: bool, k: int) -> None:
         rep.case("dense", S, A, "einsum 'sat,t->sa' (the floor)", t_floor, N)
         threads = _numba_threads()
         label = f"optimistic_expectation, numba {threads} threads" if threads else "numpy"
-        rep.case("dense", S, A, label, t_opt, N, "eps_t ~ U(0, 2)")
+        how = _parallel_note(N * S, N) if threads else ""
+        rep.case("dense", S, A, label, t_opt, N, "eps_t ~ U(0, 2)" + (f"; {how}" if how else ""))
         ratio = t_opt[0] / t_floor[0]
         ratio1 = None
         if numba_available():
@@ -234,7 +254,8 @@ def _dense(rep: _Report, quick: bool, k: int) -> None:
             rep.target(
                 f"dense optimistic backup <= {TARGETS['dense_threads']:g}x the einsum floor, "
                 f"S={S}, A=4, {threads or 0} threads",
-                f"{ratio:.2f}x", ratio <= TARGETS["dense_threads"], quick,
+                f"{ratio:.2f}x" + (" (ran serially)" if how.startswith("ran serially") else ""),
+                ratio <= TARGETS["dense_threads"], quick,
             )  # fmt: skip
             if ratio1 is not None:
                 rep.target(
@@ -365,21 +386,47 @@ def _explore(rep: _Report, quick: bool) -> None:
     )  # fmt: skip
 
 
+#: The source checkout this module runs from (``results/validate`` there holds the committed
+#: full-profile validation records; an installed package has none).
+_CHECKOUT = Path(__file__).resolve().parents[2]
+
+
+def _stage_committed_records(cwd: str) -> list[str]:
+    """Copy the checkout's committed full-profile validation records into
+    ``cwd/results/validate``, so that a command run in ``cwd`` reads them as it does in the
+    checkout, and the checkout itself is never written; returns the experiments copied (none
+    for an installed package)."""
+    names = []
+    for full in sorted(_CHECKOUT.glob("results/validate/*/full")):
+        if (full / "summary.json").is_file():
+            shutil.copytree(full, Path(cwd, "results", "validate", full.parent.name, "full"))
+            names.append(full.parent.name)
+    return names
+
+
 def _commands(rep: _Report, quick: bool) -> None:
+    """Both commands as a user runs them in the checkout: the measured claims and the
+    ``validate-*`` figures read the committed full-profile records (copied into a temporary
+    directory, nothing is trained). At full size, ``simlemma figures`` is also timed in an
+    empty directory, where each ``validate-*`` figure first trains its experiment's quick
+    profile (a row without a target)."""
     with tempfile.TemporaryDirectory() as tmp:
+        staged = _stage_committed_records(tmp)
+        records = (f"the committed full records of {len(staged)} experiments" if staged else
+                   "no committed records in this installation")  # fmt: skip
         check = _simlemma("check", "--jobs", "2", "--no-report")
         if quick:
             check += ["--only", "thm-1,thm-2"]
         label = "simlemma check --jobs 2" + (" --only thm-1,thm-2" if quick else "")
-        # The first run trains the quick validation experiments of the measured claims and
-        # stores their records (in tmp/results); a later run loads them. Both are reported;
-        # the target is the later one, the command as a user reruns it.
+        # The first run solves every proof step (z3, sympy) and caches the outcomes
+        # (tmp/results/proof-cache); a later run reads them. Both are reported; the target is
+        # the later one, the command as a user reruns it.
         cold = _run_command(check, tmp)
         rep.case("commands", 0, 0, label + ", first run", (cold, cold), 1,
-                 "quick profile, wall time; trains the validation runs")  # fmt: skip
+                 f"quick profile, wall time; proof steps solved; {records}")  # fmt: skip
         t = _run_command(check, tmp)
-        rep.case("commands", 0, 0, label, (t, t), 1, "quick profile, wall time; validation "
-                 "records stored")  # fmt: skip
+        rep.case("commands", 0, 0, label, (t, t), 1,
+                 f"quick profile, wall time; proof steps cached; {records}")  # fmt: skip
         rep.target(f"simlemma check (quick profile, validation records stored) <= "
                    f"{TARGETS['check_seconds']:g} s", f"{t:.1f} s (first run {cold:.1f} s)",
                    t <= TARGETS["check_seconds"], quick)  # fmt: skip
@@ -388,9 +435,16 @@ def _commands(rep: _Report, quick: bool) -> None:
             figures += ["--only", "figure-4-2"]
         t = _run_command(figures, tmp)
         rep.case("commands", 0, 0, "simlemma figures" + (" --only figure-4-2" if quick else ""),
-                 (t, t), 1, "wall time")  # fmt: skip
-        rep.target(f"simlemma figures <= {TARGETS['figures_seconds']:g} s", f"{t:.1f} s",
-                   t <= TARGETS["figures_seconds"], quick)  # fmt: skip
+                 (t, t), 1, f"wall time; {records}")  # fmt: skip
+    empty = None
+    if not quick:
+        with tempfile.TemporaryDirectory() as tmp:
+            empty = _run_command(_simlemma("figures", "--out", "figs"), tmp)
+        rep.case("commands", 0, 0, "simlemma figures, in an empty directory", (empty, empty), 1,
+                 "wall time; trains the quick profile of each validate-* figure's experiment")
+    shown = f"{t:.1f} s" + ("" if empty is None else f" ({empty:.1f} s in an empty directory)")
+    rep.target(f"simlemma figures <= {TARGETS['figures_seconds']:g} s (validation records "
+               "stored)", shown, t <= TARGETS["figures_seconds"], quick)  # fmt: skip
 
 
 def _solvers(rep: _Report, quick: bool, k: int) -> None:

@@ -15,7 +15,9 @@
   is out of reach), that ratio at least 0.9 of the bare
   ceiling (the loop adds no more to CFN than to plain DQN), plain DQN at least 1.5x SB3's,
   and the CFN loop's own overhead, ``1 - networks / total``, where ``networks`` is the time
-  inside the networks' forward, backward and optimizer steps (``timings["networks"]``).
+  inside ``deep.dqn``'s timed blocks (``timings["networks"]``): the Q-networks' forward,
+  backward and optimizer steps and the novelty module's bonus and update calls (their buffer
+  bookkeeping included), so this overhead is the loop outside those calls.
 * **Knownness query.** ``Knownness.knownness`` of a batch of 64 state-action pairs of the point
   maze (2-D states, 4 actions) against 10,000 stored points (``eps = 0``), through the public
   method (validation included), for both nearest-neighbour methods, against scipy's
@@ -225,8 +227,9 @@ def _loop_speed(rep: Any, quick: bool, k: int) -> None:
         f"{ratio / ceiling:.2f} of it", ratio >= TARGETS["cfn_of_ceiling"] * ceiling, quick,
     )  # fmt: skip
     rep.target(
-        f"the DQN + CFN loop's own overhead (outside the networks' forward, backward and "
-        f"optimizer steps) <= {TARGETS['deep_overhead']:.0%}",
+        f"the DQN + CFN loop's own overhead (outside the Q-networks' passes and optimizer "
+        f"steps and CFN's bonus and update calls, their bookkeeping included) <= "
+        f"{TARGETS['deep_overhead']:.0%}",
         f"{overhead:.1%}", overhead <= TARGETS["deep_overhead"], quick,
     )  # fmt: skip
     text = (f"plain DQN >= {TARGETS['plain_over_sb3']:g}x stable-baselines3's DQN, same "
