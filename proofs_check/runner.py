@@ -2,11 +2,13 @@
 
 from __future__ import annotations
 
+import contextlib
 import dataclasses
 import hashlib
 import json
 import os
 import time
+from collections.abc import Iterator
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -180,7 +182,7 @@ def code_fingerprint() -> str:
 def default_store(profile: Profile) -> Path:
     """Where :func:`run_ledger` keeps finished checks of ``profile`` for this code:
     ``$SIMLEMMA_RESULTS/ledger/<profile>-<code fingerprint>`` (``results/`` by default)."""
-    base = Path(os.environ.get("SIMLEMMA_RESULTS") or "results")
+    base = Path(os.environ.get(_RESULTS_ENV) or "results")
     seed = "" if profile == PROFILES.get(profile.name) else f"-{_profile_key(profile)}"
     return base / "ledger" / f"{profile.name}{seed}-{code_fingerprint()}"
 
@@ -190,12 +192,58 @@ def _profile_key(profile: Profile) -> str:
     return hashlib.sha256(text.encode()).hexdigest()[:8]
 
 
-def _stored_check(cid: str, name: str, prof: Profile, store: str | None) -> dict[str, Any]:
+#: The environment variable naming the results directory (validation records, proof cache).
+_RESULTS_ENV = "SIMLEMMA_RESULTS"
+
+
+def _caller() -> tuple[int, str, str | None]:
+    """What a worker needs to read the files its caller would: the caller's process id,
+    working directory and ``$SIMLEMMA_RESULTS`` (relative paths such as ``results/`` resolve
+    against the working directory)."""
+    return os.getpid(), os.getcwd(), os.environ.get(_RESULTS_ENV)
+
+
+@contextlib.contextmanager
+def _as_caller(caller: tuple[int, str, str | None] | None) -> Iterator[None]:
+    """In a worker process (not the caller's own, where threads share one environment), take
+    the caller's working directory and ``$SIMLEMMA_RESULTS`` for the duration of a task, then
+    restore the worker's. A reused worker (loky keeps its processes between runs) otherwise
+    keeps whatever it was started with, and would read another run's records."""
+    if caller is None or caller[0] == os.getpid():
+        yield
+        return
+    _, cwd, results = caller
+    old_cwd, old_results = os.getcwd(), os.environ.get(_RESULTS_ENV)
+    _set_results(results)
+    if os.path.isdir(cwd):
+        os.chdir(cwd)
+    try:
+        yield
+    finally:
+        os.chdir(old_cwd)
+        _set_results(old_results)
+
+
+def _set_results(value: str | None) -> None:
+    if value is None:
+        os.environ.pop(_RESULTS_ENV, None)
+    else:
+        os.environ[_RESULTS_ENV] = value
+
+
+def _stored_check(cid: str, name: str, prof: Profile, store: str | None,
+                  caller: tuple[int, str, str | None] | None = None) -> dict[str, Any]:  # fmt: skip
     """:func:`run_check`, through the store: a finished check's evidence is read back, a new
     one written atomically as soon as it is computed (so a killed run loses only the checks in
     flight). The checks of a measured claim bypass the store: they read the validation
     records, which change without the ledger's code changing (a sweep finishes, a profile is
-    regenerated), and reading them costs little."""
+    regenerated), and reading them costs little. ``caller`` (:func:`_caller`): run as the
+    calling process would, in its directory and with its results directory."""
+    with _as_caller(caller):
+        return _stored_check_here(cid, name, prof, store)
+
+
+def _stored_check_here(cid: str, name: str, prof: Profile, store: str | None) -> dict[str, Any]:
     if store is None or get(cid).measured:
         return run_check(cid, name, prof)
     path = Path(store) / f"{cid}__{name}.json"
@@ -278,8 +326,10 @@ def run_ledger(
         with parallel_backend(backend, n_jobs=jobs, **extra):
             if backend == "loky":
                 shield_worker_starts()
+            caller = _caller()
             results = Parallel(verbose=0)(
-                delayed(_stored_check)(cid, name, prof, store_dir) for cid, name in tasks
+                delayed(_stored_check)(cid, name, prof, store_dir, caller)
+                for cid, name in tasks
             )
     by_claim: dict[str, list[dict[str, Any]]] = {}
     for r in results:

@@ -200,3 +200,20 @@ def test_a_killed_check_resumes_from_its_store_to_the_same_bytes(tmp_path):
     assert killed and 1 <= done < total  # it was stopped part-way, with some checks stored
     assert (tmp_path / "resumed.md").read_bytes() == (tmp_path / "whole.md").read_bytes()
     assert (tmp_path / "resumed.json").read_bytes() == (tmp_path / "whole.json").read_bytes()
+
+
+def test_parallel_workers_read_the_callers_results_directory(tmp_path, monkeypatch):
+    # loky keeps its worker processes between calls, with the environment and working
+    # directory they were started with; a later run_ledger from another SIMLEMMA_RESULTS
+    # (or directory) must still read that run's records, not the first run's.
+    cid = "fig-3.2-accuracy"
+    assert REGISTRY[cid].measured
+    seen = []
+    for name in ("first", "second"):
+        monkeypatch.setenv("SIMLEMMA_RESULTS", str(tmp_path / name))
+        (tmp_path / name).mkdir()
+        monkeypatch.chdir(tmp_path / name)
+        res = run_ledger("quick", only=[cid], jobs=2)
+        text = json.dumps([r.evidence for r in res.claims], default=str)
+        seen.append((str(tmp_path / "first") in text, str(tmp_path / "second") in text))
+    assert seen == [(True, False), (False, True)]
