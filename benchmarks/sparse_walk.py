@@ -1,0 +1,217 @@
+"""Where the sparse optimistic backup spends its time (issue 19, raised goal: <= 2x ``P @ v``).
+
+Run: ``python benchmarks/sparse_walk.py [--states 100000] [--repeat 7]``. On the input of
+``simlemma bench --only sparse`` (CSR, ``S * A`` rows of ten successors, ``eps_t ~ U(0, 2)``),
+this script times, interleaved (A B C ... repeated), best and median of ``--repeat``:
+
+* ``P @ V``, scipy's sparse product: the floor;
+* the package's kernel (``tabular._kernels.sparse_expectation``, serial and parallel), as
+  ``optimistic_expectation`` runs it;
+* ``loading pass``: the part of any walk that cannot be avoided, one pass over each row that
+  forms its dot product and mass and gathers its successors' values into a scratch row,
+  without the walk. Its distance to the floor is the cost of the pass; its distance to the
+  kernel is the cost of the walk;
+* two other walks for the same row values, both written here and not in the package:
+  ``pairwise ranks`` (branch-free: each successor's place in the value order from comparisons
+  with every other) and ``sorting network`` (the 29-comparator network for 10 inputs, then a
+  branch-free prefix walk; only for rows of exactly 10 successors, as here).
+
+Each alternative walk is checked against the package's kernel (largest difference printed),
+so a faster variant found here is a candidate for the kernel, not a different formula. The
+numbers are measurements for the record (the load average is printed beside them), never
+assertions.
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+from numba import njit, prange
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
+
+from simlemma_app.commands.bench import sparse_model  # noqa: E402
+from tabular import _kernels as K  # noqa: E402
+
+#: The 29-comparator sorting network for 10 inputs (Knuth, TAOCP vol. 3, 5.3.4).
+NETWORK_10 = np.array([(4, 9), (3, 8), (2, 7), (1, 6), (0, 5), (1, 4), (6, 9), (0, 3), (5, 8),
+                       (0, 2), (3, 6), (7, 9), (0, 1), (2, 4), (5, 7), (8, 9), (1, 2), (4, 6),
+                       (7, 8), (3, 5), (2, 5), (6, 8), (1, 3), (4, 7), (2, 3), (6, 7), (3, 4),
+                       (5, 6), (4, 5)], dtype=np.int64)  # fmt: skip
+
+
+def sorts_every_binary_input(network: np.ndarray, n: int) -> bool:
+    """The 0-1 principle: a comparator network sorts every input iff it sorts the ``2**n``
+    inputs of zeros and ones."""
+    for bits in range(1 << n):
+        a = [(bits >> i) & 1 for i in range(n)]
+        for i, j in network:
+            if a[i] > a[j]:
+                a[i], a[j] = a[j], a[i]
+        if any(a[k] > a[k + 1] for k in range(n - 1)):
+            return False
+    return True
+
+
+@njit(inline="always")
+def _load_rows(indptr, indices, data, v, bcol, key, mass, r):
+    """Row ``r``'s dot product, walked mass and the mass on ``bcol``; its successors' values and
+    walked masses in ``key``/``mass`` (the mass of ``bcol`` as 0). Returns ``(dot, T, xb, m)``."""
+    # unsigned indices, as the package's kernel: no negative-index wraparound code
+    start, stop = np.uint64(indptr[r]), np.uint64(indptr[r + 1])
+    dot = tot = xb = 0.0
+    for k in range(start, stop):
+        x, c = data[k], indices[k]
+        vk = v[np.uint64(c)]
+        dot += x * vk
+        tot += x
+        walked = c != bcol
+        xb += 0.0 if walked else x
+        key[k - start] = vk
+        mass[k - start] = x if walked else 0.0
+    return dot, tot - xb, xb, stop - start
+
+
+@njit(boundscheck=False)
+def loading_pass(indptr, indices, data, v, bcol, vb, half, scale, out, lo, hi):
+    key, mass = np.empty(64), np.empty(64)
+    for r in range(lo, hi):
+        dot, T, xb, m = _load_rows(indptr, indices, data, v, bcol, key, mass, r)
+        out[r] = dot + T + xb + key[m - np.uint64(1)] * mass[0]  # every loaded value used
+
+
+@njit(inline="always")
+def _walked(key, mass, m, left, vb, top, network):
+    """``sum(take * (vb - value))`` over the first ``left`` of walked mass in the value order
+    (from the top when ``top``), by the sorting network or by pairwise ranks."""
+    acc = 0.0
+    if network:
+        net = NETWORK_10  # a global array: a compile-time constant for numba
+        for q in range(net.shape[0]):
+            i, j = net[q, 0], net[q, 1]
+            a, b, ma, mb = key[i], key[j], mass[i], mass[j]
+            swap = a > b
+            key[i], key[j] = (b, a) if swap else (a, b)
+            mass[i], mass[j] = (mb, ma) if swap else (ma, mb)
+        cum = 0.0
+        for t in range(m):
+            i = m - np.uint64(1) - t if top else t
+            acc += min(max(left - cum, 0.0), mass[i]) * (vb - key[i])
+            cum += mass[i]
+    else:
+        for i in range(m):
+            ki, before = key[i], 0.0
+            for j in range(m):
+                kj = key[j]
+                first = (kj > ki) if top else (kj < ki)
+                before += mass[j] if (first or (kj == ki and j < i)) else 0.0
+            acc += min(max(left - before, 0.0), mass[i]) * (vb - ki)
+    return acc
+
+
+@njit(inline="always")
+def _rows_by(indptr, indices, data, v, bcol, vb, half, scale, out, lo, hi, network):
+    """Rows ``lo:hi``: the dot product plus the optimistic gain, walked from the nearer end of
+    the order (as the package's kernel: from the top keeping ``T - rem`` when more than half
+    the walked mass moves)."""
+    key, mass = np.empty(64), np.empty(64)
+    for r in range(lo, hi):
+        dot, T, xb, m = _load_rows(indptr, indices, data, v, bcol, key, mass, r)
+        pv = dot - xb * vb
+        rem = scale * half[r]
+        gain = 0.0
+        if rem > 0.0 and T > 0.0:
+            if rem >= T:
+                gain = vb * T - pv
+            else:
+                top = rem > 0.5 * T
+                acc = _walked(key, mass, m, T - rem if top else rem, vb, top, network)
+                gain = (vb * T - pv) - acc if top else acc
+        out[r] = dot + gain
+
+
+@njit(boundscheck=False)
+def pairwise_ranks(indptr, indices, data, v, bcol, vb, half, scale, out, lo, hi):
+    _rows_by(indptr, indices, data, v, bcol, vb, half, scale, out, lo, hi, False)
+
+
+@njit(boundscheck=False)
+def sorting_network(indptr, indices, data, v, bcol, vb, half, scale, out, lo, hi):
+    _rows_by(indptr, indices, data, v, bcol, vb, half, scale, out, lo, hi, True)
+
+
+@njit(parallel=True)
+def _in_chunks(kernel, n_chunks, indptr, indices, data, v, bcol, vb, half, scale, out):
+    N = indptr.shape[0] - 1
+    for c in prange(n_chunks):
+        kernel(indptr, indices, data, v, bcol, vb, half, scale, out, N * c // n_chunks,
+               N * (c + 1) // n_chunks)  # fmt: skip
+
+
+def _timed(cases: dict, repeat: int) -> dict[str, tuple[float, float]]:
+    for fn in cases.values():
+        fn()
+    times: dict[str, list[float]] = {name: [] for name in cases}
+    for _ in range(repeat):
+        for name, fn in cases.items():
+            t0 = time.perf_counter()
+            fn()
+            times[name].append(time.perf_counter() - t0)
+    return {name: (min(t), float(np.median(t))) for name, t in times.items()}
+
+
+def main(argv: list[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    ap.add_argument("--states", type=int, default=100_000, help="S (default 100,000; A = 4)")
+    ap.add_argument("--repeat", type=int, default=7, help="timed calls of each case (default 7)")
+    args = ap.parse_args(argv)
+    if not sorts_every_binary_input(NETWORK_10, 10):
+        raise SystemExit("NETWORK_10 does not sort 10 inputs")
+    P, V, E = sparse_model(args.states, 4, 10)
+    if np.any(np.diff(P.indptr) != 10):
+        raise SystemExit("the sorting-network variant needs rows of exactly 10 successors")
+    ip, ix, d = P.indptr, P.indices, P.data
+    N = P.shape[0]
+    bcol = int(K.best_index(V))
+    vb = float(V[bcol])
+    chunks = 4 * K.n_threads()
+    ser, par = K.KERNELS["sparse_expectation"]
+    outs = {name: np.empty(N) for name in ("kernel", "pairwise", "network", "loading")}
+    bad = np.zeros(N, np.bool_)
+    common = (ip, ix, d, V, bcol, vb, E, 0.5)
+
+    cases = {
+        "P @ V (the floor)": lambda: P @ V,
+        "package kernel, parallel": lambda: par(*common, outs["kernel"], bad, chunks),
+        "package kernel, serial": lambda: ser(*common, outs["kernel"], bad, 0, N),
+        "loading pass, parallel": lambda: _in_chunks(loading_pass, chunks, *common,
+                                                     outs["loading"]),
+        "pairwise ranks, parallel": lambda: _in_chunks(pairwise_ranks, chunks, *common,
+                                                       outs["pairwise"]),
+        "sorting network, parallel": lambda: _in_chunks(sorting_network, chunks, *common,
+                                                        outs["network"]),
+        "sorting network, serial": lambda: sorting_network(*common, outs["network"], 0, N),
+    }  # fmt: skip
+    load0 = os.getloadavg()
+    res = _timed(cases, args.repeat)
+    load1 = os.getloadavg()
+    floor = res["P @ V (the floor)"][0]
+    print(f"S = {args.states:,}, A = 4, 10 successors per row, {N:,} rows; numba "
+          f"{K.n_threads()} threads, {chunks} chunks; best and median of {args.repeat}")
+    for name, (best, med) in res.items():
+        print(f"  {name:28s} {best * 1e3:8.2f} ms  {med * 1e3:8.2f} ms  {best / floor:5.2f}x floor")
+    for name in ("pairwise", "network"):
+        diff = float(np.max(np.abs(outs[name] - outs["kernel"])))
+        print(f"  {name} against the package kernel: largest difference {diff:.1e}")
+    print("load average {:.2f}, {:.2f}, {:.2f} before; {:.2f}, {:.2f}, {:.2f} after".format(
+        *load0, *load1))
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
