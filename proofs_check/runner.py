@@ -182,7 +182,9 @@ def code_fingerprint() -> str:
 def default_store(profile: Profile) -> Path:
     """Where :func:`run_ledger` keeps finished checks of ``profile`` for this code:
     ``$SIMLEMMA_RESULTS/ledger/<profile>-<code fingerprint>`` (``results/`` by default)."""
-    base = Path(os.environ.get(_RESULTS_ENV) or "results")
+    from deep.validate.runner import RESULTS_ENV
+
+    base = Path(os.environ.get(RESULTS_ENV) or "results")
     seed = "" if profile == PROFILES.get(profile.name) else f"-{_profile_key(profile)}"
     return base / "ledger" / f"{profile.name}{seed}-{code_fingerprint()}"
 
@@ -192,15 +194,13 @@ def _profile_key(profile: Profile) -> str:
     return hashlib.sha256(text.encode()).hexdigest()[:8]
 
 
-#: The environment variable naming the results directory (validation records, proof cache).
-_RESULTS_ENV = "SIMLEMMA_RESULTS"
-
-
 def _caller() -> tuple[int, str, str | None]:
     """What a worker needs to read the files its caller would: the caller's process id,
     working directory and ``$SIMLEMMA_RESULTS`` (relative paths such as ``results/`` resolve
     against the working directory)."""
-    return os.getpid(), os.getcwd(), os.environ.get(_RESULTS_ENV)
+    from deep.validate.runner import RESULTS_ENV
+
+    return os.getpid(), os.getcwd(), os.environ.get(RESULTS_ENV)
 
 
 @contextlib.contextmanager
@@ -212,23 +212,24 @@ def _as_caller(caller: tuple[int, str, str | None] | None) -> Iterator[None]:
     if caller is None or caller[0] == os.getpid():
         yield
         return
+    from deep.validate.runner import RESULTS_ENV
+
+    def set_results(value: str | None) -> None:
+        if value is None:
+            os.environ.pop(RESULTS_ENV, None)
+        else:
+            os.environ[RESULTS_ENV] = value
+
     _, cwd, results = caller
-    old_cwd, old_results = os.getcwd(), os.environ.get(_RESULTS_ENV)
-    _set_results(results)
+    old_cwd, old_results = os.getcwd(), os.environ.get(RESULTS_ENV)
+    set_results(results)
     if os.path.isdir(cwd):
         os.chdir(cwd)
     try:
         yield
     finally:
         os.chdir(old_cwd)
-        _set_results(old_results)
-
-
-def _set_results(value: str | None) -> None:
-    if value is None:
-        os.environ.pop(_RESULTS_ENV, None)
-    else:
-        os.environ[_RESULTS_ENV] = value
+        set_results(old_results)
 
 
 def _stored_check(cid: str, name: str, prof: Profile, store: str | None,
@@ -240,10 +241,10 @@ def _stored_check(cid: str, name: str, prof: Profile, store: str | None,
     regenerated), and reading them costs little. ``caller`` (:func:`_caller`): run as the
     calling process would, in its directory and with its results directory."""
     with _as_caller(caller):
-        return _stored_check_here(cid, name, prof, store)
+        return _through_store(cid, name, prof, store)
 
 
-def _stored_check_here(cid: str, name: str, prof: Profile, store: str | None) -> dict[str, Any]:
+def _through_store(cid: str, name: str, prof: Profile, store: str | None) -> dict[str, Any]:
     if store is None or get(cid).measured:
         return run_check(cid, name, prof)
     path = Path(store) / f"{cid}__{name}.json"

@@ -114,4 +114,5 @@ def test_the_dense_row_says_whether_its_kernel_ran_in_parallel(threads, break_ev
 
     monkeypatch.setattr(K, "_parallel_min", break_even)
     monkeypatch.setattr(K, "n_threads", lambda: threads)
-    assert bench._parallel_note(entries, 4_000) == expected
+    assert bench._parallel_note(entries, 4_000) == (expected.startswith("ran in parallel"),
+                                                    expected)

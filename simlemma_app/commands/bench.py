@@ -133,21 +133,21 @@ def _numba_threads() -> int | None:
     return int(numba.get_num_threads())
 
 
-def _parallel_note(entries: int, n_rows: int) -> str:
-    """How the compiled kernels ran an input of ``entries`` entries in this process: in
-    parallel chunks, or serially (and why), from the break-even this process measured
-    (``tabular._kernels.chunks``; a transient load during that measurement can put it above
-    the input, and the "threads" row then times the serial kernel)."""
+def _parallel_note(entries: int, n_rows: int) -> tuple[bool, str]:
+    """Whether the compiled kernels run an input of ``entries`` entries in parallel chunks in
+    this process, and a note saying so (or why they run serially), from the break-even this
+    process measured (``tabular._kernels.chunks``; a transient load during that measurement can
+    put it above the input, and the "threads" row then times the serial kernel)."""
     from tabular import _kernels as K
 
     if K.chunks(entries, n_rows) > 1:
-        return f"ran in parallel (break-even {K.parallel_min():,} entries in this process)"
+        return True, f"ran in parallel (break-even {K.parallel_min():,} entries in this process)"
     if K.n_threads() < 2:
-        return "ran serially (one numba thread)"
+        return False, "ran serially (one numba thread)"
     if entries < K.CALIBRATE_FROM:
-        return f"ran serially (below {K.CALIBRATE_FROM:,} entries)"
-    return (f"ran serially: this process measured its break-even at {K.parallel_min():,} "
-            f"entries, above this input's {entries:,}")
+        return False, f"ran serially (below {K.CALIBRATE_FROM:,} entries)"
+    return False, (f"ran serially: this process measured its break-even at "
+                   f"{K.parallel_min():,} entries, above this input's {entries:,}")
 
 
 class _OneThread:
@@ -222,7 +222,8 @@ def _dense(rep: _Report, quick: bool, k: int) -> None:
         rep.case("dense", S, A, "einsum 'sat,t->sa' (the floor)", t_floor, N)
         threads = _numba_threads()
         label = f"optimistic_expectation, numba {threads} threads" if threads else "numpy"
-        how = _parallel_note(N * S, N) if threads else ""
+        parallel, how = _parallel_note(N * S, N) if threads else (False, "")
+        serial = bool(threads) and not parallel
         rep.case("dense", S, A, label, t_opt, N, "eps_t ~ U(0, 2)" + (f"; {how}" if how else ""))
         ratio = t_opt[0] / t_floor[0]
         ratio1 = None
@@ -254,7 +255,7 @@ def _dense(rep: _Report, quick: bool, k: int) -> None:
             rep.target(
                 f"dense optimistic backup <= {TARGETS['dense_threads']:g}x the einsum floor, "
                 f"S={S}, A=4, {threads or 0} threads",
-                f"{ratio:.2f}x" + (" (ran serially)" if how.startswith("ran serially") else ""),
+                f"{ratio:.2f}x" + (" (ran serially)" if serial else ""),
                 ratio <= TARGETS["dense_threads"], quick,
             )  # fmt: skip
             if ratio1 is not None:
