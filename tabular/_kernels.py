@@ -241,9 +241,36 @@ def dense_transition_rows(p, order, n_walk, bcol, half, out, lo, hi):
         o[bcol[r]] += _walk_take(p[r], order[r], n_walk[r], half[r], o)
 
 
-#: Rows with up to this many movable successors are walked by repeated selection of the
-#: lowest remaining value (:func:`sparse_expectation`); longer rows are argsorted.
+#: Rows with up to this many successors get the value of their walk from its dual
+#: (:func:`_lowest_mass_value`, ``O(k^2)`` branch-free); up to :data:`SPARSE_SHORT`, by repeated
+#: selection of the lowest remaining value; longer rows are argsorted
+#: (:func:`sparse_expectation`). The crossovers were measured on rows of 3 to 32 random
+#: successors (``benchmarks/sparse_walk.py``): the dual is 1.3x-2.5x faster than selection up
+#: to 10 successors, and slower from about 16.
+SPARSE_DUAL = 12
 SPARSE_SHORT = 32
+
+
+@njit(cache=True, fastmath=_FM, inline="always")
+def _lowest_mass_value(key, mass, m, rem):
+    """``min { q @ key : 0 <= q <= mass, sum(q) = rem }`` over the first ``m`` slots, for
+    ``0 < rem < sum(mass)``: the value of the lowest ``rem`` of mass, which the optimistic walk
+    removes. By LP duality it is ``max_tau [tau rem - sum_i mass_i (tau - key_i)^+]``, a
+    concave piecewise-linear function of ``tau`` whose maximum lies at a breakpoint
+    ``tau = key_j``; every ``tau`` gives a lower bound, so the maximum over the ``m`` keys is
+    exact, whatever their order or ties (a slot of mass 0 adds a valid candidate and nothing to
+    the sums). ``O(m^2)`` multiply-adds without a data-dependent branch, against the walk's
+    sort or repeated selection."""
+    best = -np.inf
+    for j in range(m):
+        t = key[j]
+        s = 0.0
+        for i in range(m):
+            d = t - key[i]
+            s += mass[i] * (d if d > 0.0 else 0.0)
+        c = t * rem - s
+        best = c if c > best else best
+    return best
 
 
 @njit(cache=True, fastmath=_FM)
@@ -257,12 +284,15 @@ def sparse_expectation(indptr, indices, data, v, bcol, vb, half, scale, out, bad
     receives the added mass (``-1`` for the extra V_MAX state, which no row holds) and is
     never walked.
 
-    A short row (at most :data:`SPARSE_SHORT` movable successors) is walked by selection: a
+    A row of at most :data:`SPARSE_DUAL` successors takes the walk's value from its dual,
+    ``gain = rem * vb - L`` with ``L`` the value of the lowest ``rem`` of walked mass
+    (:func:`_lowest_mass_value`; ``gain`` is clipped at 0, its exact sign, against rounding).
+    A longer short row (at most :data:`SPARSE_SHORT` successors) is walked by selection: a
     branch-free scan picks the lowest remaining value, the walk takes ``min(p, rem)`` from it
     and removes it, until ``rem = eps_t / 2`` is used up, so the cost follows the states
     actually visited (no full sort); from the top (highest values, keeping ``T - rem``) when
     that end is nearer, as :func:`_expectation_range` does. Longer rows are argsorted,
-    ``O(k log k)``.
+    ``O(k log k)``. The three agree to rounding (the dual's sums are in another order).
     """
     # Unsigned indices throughout: numba then emits no negative-index wraparound code, which
     # costs a third of the time of these short, gather-heavy loops.
@@ -308,6 +338,9 @@ def sparse_expectation(indptr, indices, data, v, bcol, vb, half, scale, out, bad
         if rem > 0.0 and T > 0.0:
             if rem >= T:
                 gain = vb * T - pv
+            elif m <= SPARSE_DUAL:
+                gain = rem * vb - _lowest_mass_value(key, mass, m, rem)
+                gain = gain if gain > 0.0 else 0.0
             elif short:
                 # Walk from the nearer end: up from the lowest value taking rem, or down from
                 # the highest keeping T - rem (then gain = (vb T - pv) - kept; see

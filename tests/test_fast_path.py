@@ -101,6 +101,50 @@ def test_parallel_sparse_kernel_equals_serial_bitwise(seed):
     np.testing.assert_allclose(res[0], ref, rtol=1e-12, atol=1e-12)
 
 
+@pytest.mark.parametrize("k", [1, 2, 3, K.SPARSE_DUAL, K.SPARSE_DUAL + 1, K.SPARSE_SHORT,
+                               K.SPARSE_SHORT + 1])
+def test_each_sparse_row_branch_equals_the_numpy_walk(k):
+    """Rows of ``k`` successors take the dual (``k <= SPARSE_DUAL``), selection or argsort
+    branch of the kernel; each must give the numpy walk's value, with ties, explicit zeros, the
+    best state inside and outside the row, and radii from 0 to past the walked mass."""
+    rng = np.random.default_rng(k)
+    N, S = 300, 60
+    cols = np.array([rng.choice(S, k, replace=False) for _ in range(N)])
+    w = rng.exponential(size=(N, k))
+    w[rng.random((N, k)) < 0.15] = 0.0  # explicit zeros stay in the CSR structure
+    w[:, 0] += 1e-3
+    w /= w.sum(1, keepdims=True)
+    P = sp.csr_matrix((w.ravel(), cols.ravel(), np.arange(0, N * k + 1, k)), shape=(N, S))
+    v = np.round(rng.uniform(0, 3, S), 1)  # many ties
+    eps = rng.uniform(0, 2, N)
+    eps[::9], eps[1::9], eps[2::9] = 0.0, 2.0, 1e-9
+    for v_max in (None, float(v.max()) + 0.5):
+        got = optimistic.optimistic_expectation(P, v, eps, method="sort-numba", v_max=v_max)
+        ref = optimistic.optimistic_expectation(P, v, eps, method="sort-numpy", v_max=v_max)
+        np.testing.assert_allclose(got, ref, rtol=0, atol=1e-12)
+        assert np.all(got >= P @ v - 1e-12)  # the gain is never negative
+
+
+def test_the_dual_of_the_lowest_mass_equals_the_walk():
+    """``_lowest_mass_value`` (the dual of the walk) against the sorted walk itself."""
+    rng = np.random.default_rng(0)
+    for _ in range(200):
+        m = int(rng.integers(1, 13))
+        key = np.round(rng.uniform(-2, 2, m), 1)
+        mass = rng.exponential(size=m) * (rng.random(m) > 0.2)
+        if mass.sum() == 0:
+            mass[0] = 1.0
+        rem = float(rng.uniform(0, mass.sum()))
+        left, walk = rem, 0.0
+        for i in np.argsort(key, kind="stable"):
+            take = min(mass[i], left)
+            walk += take * key[i]
+            left -= take
+        got = K._lowest_mass_value(np.concatenate([key, [9.0]]), np.concatenate([mass, [5.0]]),
+                                   np.uint64(m), rem)  # the slot past m is never read
+        assert got == pytest.approx(walk, abs=1e-12)
+
+
 def test_serial_and_parallel_variants_are_distinct_cached_functions():
     for name, (serial, parallel) in K.KERNELS.items():
         assert serial is not parallel, name
