@@ -402,19 +402,6 @@ def residual_bound(
 # --------------------------------------------------------------------------------------------
 
 
-def _policy_sweeps(
-    P2: np.ndarray,
-    rows: np.ndarray,
-    r: np.ndarray,
-    g: float,
-    u: np.ndarray,
-    n_max: int,
-    target: float,
-) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """``(u_prev, u_last, spans)`` of up to ``n_max`` sweeps of :math:`T_\\pi` from ``u``."""
-    return _sweeps(P2, rows, r, g, u, n_max, target)[:3]
-
-
 def _sweeps(
     P2: np.ndarray,
     rows: np.ndarray,
@@ -424,8 +411,9 @@ def _sweeps(
     n_max: int,
     target: float,
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray, float, float]:
-    """:func:`_policy_sweeps` and the extremes ``min, max`` of the last increment
-    ``u_last - u_prev``."""
+    """``(u_prev, u_last, spans, lo, hi)`` of up to ``n_max`` sweeps of :math:`T_\\pi` from
+    ``u``: the last two iterates, the span of each increment, and the extremes ``min, max`` of
+    the last increment ``u_last - u_prev``."""
     spans = np.empty(n_max)
     K = optimistic._load_kernels()
     if K is not None:

@@ -329,17 +329,17 @@ def test_numpy_sweeps_agree_with_compiled_sweeps(monkeypatch):
     rows = np.arange(S) * A + np.arange(S) % A
     r = m.R.reshape(S * A)[rows]
     u = np.linspace(0.0, 1.0, S)
-    compiled = cert._policy_sweeps(P2, rows, r, m.gamma, u, 6, 0.0)
+    compiled = cert._sweeps(P2, rows, r, m.gamma, u, 6, 0.0)
     from tabular import _kernels as K
 
     with monkeypatch.context() as mp:
         mp.setattr(K, "chunks", lambda size, n_rows: 3)  # the parallel sweeps
-        parallel = cert._policy_sweeps(P2, rows, r, m.gamma, u, 6, 0.0)
+        parallel = cert._sweeps(P2, rows, r, m.gamma, u, 6, 0.0)
     for a, b in zip(compiled, parallel, strict=True):
         np.testing.assert_array_equal(a, b)
     monkeypatch.setattr(tb.optimistic, "_KERNELS", None)
     monkeypatch.setattr(tb.optimistic, "_KERNELS_TRIED", True)
-    plain = cert._policy_sweeps(P2, rows, r, m.gamma, u, 6, 0.0)
+    plain = cert._sweeps(P2, rows, r, m.gamma, u, 6, 0.0)
     for a, b in zip(compiled, plain, strict=True):
         np.testing.assert_allclose(a, b, rtol=1e-13, atol=1e-15)
     res = solve(m, tol=1e-8, method="mpi")
