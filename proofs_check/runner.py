@@ -182,11 +182,10 @@ def code_fingerprint() -> str:
 def default_store(profile: Profile) -> Path:
     """Where :func:`run_ledger` keeps finished checks of ``profile`` for this code:
     ``$SIMLEMMA_RESULTS/ledger/<profile>-<code fingerprint>`` (``results/`` by default)."""
-    from deep.validate.runner import RESULTS_ENV
+    from deep.validate.runner import results_root
 
-    base = Path(os.environ.get(RESULTS_ENV) or "results")
     seed = "" if profile == PROFILES.get(profile.name) else f"-{_profile_key(profile)}"
-    return base / "ledger" / f"{profile.name}{seed}-{code_fingerprint()}"
+    return results_root() / "ledger" / f"{profile.name}{seed}-{code_fingerprint()}"
 
 
 def _profile_key(profile: Profile) -> str:

@@ -94,6 +94,27 @@ def test_cache_returns_the_same_answer(tmp_path, monkeypatch):
     assert core.discharge(proof).steps[0] == a
 
 
+@pytest.mark.parametrize("value", [None, "", "elsewhere"])
+def test_the_proof_cache_and_the_ledger_store_share_one_results_root(value, monkeypatch):
+    """``$SIMLEMMA_RESULTS`` (``results`` when unset or empty) is read in one place
+    (``deep.validate.runner.results_root``) by the proof cache, the ledger's store and the
+    validation records."""
+    from deep.validate import runner as validate_runner
+    from proofs_check.ledger import PROFILES
+    from proofs_check.runner import default_store
+
+    monkeypatch.delenv("SIMLEMMA_PROOF_CACHE", raising=False)
+    if value is None:
+        monkeypatch.delenv("SIMLEMMA_RESULTS", raising=False)
+    else:
+        monkeypatch.setenv("SIMLEMMA_RESULTS", value)
+    root = validate_runner.results_root()
+    assert str(root) == (value or "results")
+    assert core._cache_dir() == root / "proof-cache"
+    assert default_store(PROFILES["quick"]).parent == root / "ledger"
+    assert validate_runner.default_out("fitted-q", "full") == root / "validate/fitted-q/full"
+
+
 def test_citations_instantiate_a_proved_conclusion():
     eq_4_10 = registry.build("eq-4.10")
     hyp = core.from_proof(eq_4_10, "11-induction", {"m": x})

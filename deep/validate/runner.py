@@ -50,8 +50,9 @@ from . import EXPERIMENT_MODULES
 from .base import PROFILES, get
 
 __all__ = ["ValidationResult", "Staleness", "StoredSummary", "code_files", "code_fingerprint",
-           "default_out", "machine", "machine_text", "read_summary", "stale_records",
-           "stored_summary", "validate", "rows_csv", "CODE_FILE", "MACHINE_FILE"]  # fmt: skip
+           "default_out", "results_root", "machine", "machine_text", "read_summary",
+           "stale_records", "stored_summary", "validate", "rows_csv", "CODE_FILE",
+           "MACHINE_FILE"]  # fmt: skip
 
 #: The file beside ``records/`` holding the fingerprint of the code that produced them.
 CODE_FILE = "code.json"
@@ -80,9 +81,15 @@ class ValidationResult:
 RESULTS_ENV = "SIMLEMMA_RESULTS"
 
 
+def results_root() -> Path:
+    """``$SIMLEMMA_RESULTS``, or ``results`` when it is unset or empty: the directory under
+    which validation records, the ledger's finished checks and the proof cache are kept."""
+    return Path(os.environ.get(RESULTS_ENV) or "results")
+
+
 def default_out(name: str, profile: str) -> Path:
     """``$SIMLEMMA_RESULTS/validate/<name>/<profile>`` (``results/validate/...`` by default)."""
-    return Path(os.environ.get(RESULTS_ENV) or "results") / "validate" / name / profile
+    return results_root() / "validate" / name / profile
 
 
 def _module_path(module: str) -> Path | None:

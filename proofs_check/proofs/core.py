@@ -456,8 +456,9 @@ class ProofResult:
 def _cache_dir() -> Path | None:
     if os.environ.get("SIMLEMMA_PROOF_CACHE") == "0":
         return None
-    base = Path(os.environ.get("SIMLEMMA_RESULTS") or "results")
-    return base / "proof-cache"
+    from deep.validate.runner import results_root  # the one definition of the results root
+
+    return results_root() / "proof-cache"
 
 
 def _cache_get(sha: str) -> dict[str, Any] | None:

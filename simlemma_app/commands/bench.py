@@ -351,7 +351,9 @@ def _simlemma(*args: str) -> list[str]:
 
 def _run_command(argv: list[str], cwd: str) -> float:
     """Wall time of ``argv`` run in ``cwd``, its validation records kept in ``cwd/results``."""
-    env = {**os.environ, "SIMLEMMA_RESULTS": str(Path(cwd) / "results")}
+    from deep.validate.runner import RESULTS_ENV
+
+    env = {**os.environ, RESULTS_ENV: str(Path(cwd) / "results")}
     t0 = time.perf_counter()
     subprocess.run(argv, cwd=cwd, check=True, stdout=subprocess.DEVNULL,
                    stderr=subprocess.DEVNULL, env=env)  # fmt: skip
