@@ -273,8 +273,16 @@ def _sparse(rep: _Report, quick: bool, k: int) -> None:
     P, V, E = sparse_model(S, 4, 10)
     t_floor, t_opt = measure_pair(lambda: P @ V, lambda: optimistic_expectation(P, V, E), k)
     rep.case("sparse", S, 4, "P @ V (the floor)", t_floor, P.shape[0], "10 successors")
-    rep.case("sparse", S, 4, "optimistic_expectation", t_opt, P.shape[0], "10 successors")
+    threads = _numba_threads()
+    label = f"optimistic_expectation, numba {threads} threads" if threads else "numpy"
+    how = f"; {_parallel_note(P.nnz, P.shape[0])[1]}" if threads else ""
+    rep.case("sparse", S, 4, label, t_opt, P.shape[0], f"10 successors{how}")
     if numba_available():
+        with _OneThread():  # the floor is one thread (scipy); the kernel's own scaling
+            t_floor1, t_one = measure_pair(lambda: P @ V, lambda: optimistic_expectation(P, V, E),
+                                           k)  # fmt: skip
+        rep.case("sparse", S, 4, "optimistic_expectation, numba 1 thread", t_one, P.shape[0],
+                 f"10 successors; {t_one[0] / t_floor1[0]:.2f}x the floor beside it")
         t_np = measure(lambda: optimistic_expectation(P, V, E, method="sort-numpy"),
                        max(1, k // 3))  # fmt: skip
         rep.case("sparse", S, 4, "optimistic_expectation, numpy fallback", t_np, P.shape[0],
