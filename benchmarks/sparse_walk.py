@@ -1,8 +1,9 @@
 """Where the sparse optimistic backup spends its time (issue 19, raised goal: <= 2x ``P @ v``).
 
-Run: ``python benchmarks/sparse_walk.py [--states 100000] [--repeat 7]``. On the input of
-``simlemma bench --only sparse`` (CSR, ``S * A`` rows of ten successors, ``eps_t ~ U(0, 2)``),
-this script times, interleaved (A B C ... repeated), best and median of ``--repeat``:
+Run: ``python benchmarks/sparse_walk.py [--states 100000] [--successors 10] [--repeat 7]``.
+On the input of ``simlemma bench --only sparse`` (CSR, ``S * A`` rows of ten successors,
+``eps_t ~ U(0, 2)``), this script times, interleaved (A B C ... repeated), best and median of
+``--repeat``:
 
 * ``P @ V``, scipy's sparse product: the floor;
 * the package's kernel (``tabular._kernels.sparse_expectation``, serial and parallel), as
@@ -14,7 +15,12 @@ this script times, interleaved (A B C ... repeated), best and median of ``--repe
 * two other walks for the same row values, both written here and not in the package:
   ``pairwise ranks`` (branch-free: each successor's place in the value order from comparisons
   with every other) and ``sorting network`` (the 29-comparator network for 10 inputs, then a
-  branch-free prefix walk; only for rows of exactly 10 successors, as here).
+  branch-free prefix walk; only for rows of exactly 10 successors, as here);
+* the kernel's two ways of valuing a short row, each on every row: ``selection`` (repeated
+  selection of the lowest or highest remaining value, the kernel's path for rows of 13 to 32
+  successors) and ``dual`` (``tabular._kernels._lowest_mass_value``, the LP dual, its path up to
+  ``SPARSE_DUAL``). ``--successors K`` (3 to 32) times them on rows of ``K`` successors: the
+  crossover that sets ``SPARSE_DUAL``.
 
 Each alternative walk is checked against the package's kernel (largest difference printed),
 so a faster variant found here is a candidate for the kernel, not a different formula. The
@@ -145,6 +151,62 @@ def sorting_network(indptr, indices, data, v, bcol, vb, half, scale, out, lo, hi
     _rows_by(indptr, indices, data, v, bcol, vb, half, scale, out, lo, hi, True)
 
 
+@njit(inline="always")
+def _selection(key, mass, m, left, vb, top):
+    """``sum(take * (vb - value))`` over the first ``left`` of walked mass, by repeated
+    selection of the lowest (``top``: highest) remaining value, as the kernel's short rows."""
+    acc = 0.0
+    while left > 0.0 and m > 0:
+        b = np.uint64(0)
+        kb = key[0]
+        for i in range(np.uint64(1), m):
+            ki = key[i]
+            better = ki > kb if top else ki < kb
+            b = i if better else b
+            kb = ki if better else kb
+        x = mass[b]
+        if x >= left:
+            acc += left * (vb - kb)
+            break
+        acc += x * (vb - kb)
+        left -= x
+        m -= np.uint64(1)
+        key[b] = key[m]
+        mass[b] = mass[m]
+    return acc
+
+
+@njit(inline="always")
+def _short_rows(indptr, indices, data, v, bcol, vb, half, scale, out, lo, hi, dual):
+    """Rows ``lo:hi`` (at most 64 successors each) valued by selection or by the dual only."""
+    key, mass = np.empty(64), np.empty(64)
+    for r in range(lo, hi):
+        dot, T, xb, m = _load_rows(indptr, indices, data, v, bcol, key, mass, r)
+        pv = dot - xb * vb
+        rem = scale * half[r]
+        gain = 0.0
+        if rem > 0.0 and T > 0.0:
+            if rem >= T:
+                gain = vb * T - pv
+            elif dual:
+                gain = max(rem * vb - K._lowest_mass_value(key, mass, m, rem), 0.0)
+            else:
+                top = rem > 0.5 * T
+                acc = _selection(key, mass, m, T - rem if top else rem, vb, top)
+                gain = (vb * T - pv) - acc if top else acc
+        out[r] = dot + gain
+
+
+@njit(boundscheck=False)
+def selection_walk(indptr, indices, data, v, bcol, vb, half, scale, out, lo, hi):
+    _short_rows(indptr, indices, data, v, bcol, vb, half, scale, out, lo, hi, False)
+
+
+@njit(boundscheck=False)
+def dual_walk(indptr, indices, data, v, bcol, vb, half, scale, out, lo, hi):
+    _short_rows(indptr, indices, data, v, bcol, vb, half, scale, out, lo, hi, True)
+
+
 @njit(parallel=True)
 def _in_chunks(kernel, n_chunks, indptr, indices, data, v, bcol, vb, half, scale, out):
     N = indptr.shape[0] - 1
@@ -168,20 +230,26 @@ def _timed(cases: dict, repeat: int) -> dict[str, tuple[float, float]]:
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--states", type=int, default=100_000, help="S (default 100,000; A = 4)")
+    ap.add_argument("--successors", type=int, default=10,
+                    help="successors per row, 3 to 32 (default 10, the bench's)")
     ap.add_argument("--repeat", type=int, default=7, help="timed calls of each case (default 7)")
     args = ap.parse_args(argv)
+    k = args.successors
+    if not 3 <= k <= 32:
+        raise SystemExit(f"--successors = {k} must be between 3 and 32")
     if not sorts_every_binary_input(NETWORK_10, 10):
         raise SystemExit("NETWORK_10 does not sort 10 inputs")
-    P, V, E = sparse_model(args.states, 4, 10)
-    if np.any(np.diff(P.indptr) != 10):
-        raise SystemExit("the sorting-network variant needs rows of exactly 10 successors")
+    P, V, E = sparse_model(args.states, 4, k)
+    if np.any(np.diff(P.indptr) != k):
+        raise SystemExit(f"the model's rows must hold exactly {k} successors")
     ip, ix, d = P.indptr, P.indices, P.data
     N = P.shape[0]
     bcol = int(K.best_index(V))
     vb = float(V[bcol])
     chunks = 4 * K.n_threads()
     ser, par = K.KERNELS["sparse_expectation"]
-    outs = {name: np.empty(N) for name in ("kernel", "pairwise", "network", "loading")}
+    outs = {name: np.empty(N) for name in ("kernel", "pairwise", "network", "loading",
+                                           "selection", "dual")}  # fmt: skip
     bad = np.zeros(N, np.bool_)
     common = (ip, ix, d, V, bcol, vb, E, 0.5)
 
@@ -196,16 +264,20 @@ def main(argv: list[str] | None = None) -> int:
         "sorting network, parallel": lambda: _in_chunks(sorting_network, chunks, *common,
                                                         outs["network"]),
         "sorting network, serial": lambda: sorting_network(*common, outs["network"], 0, N),
+        "selection, serial": lambda: selection_walk(*common, outs["selection"], 0, N),
+        "dual, serial": lambda: dual_walk(*common, outs["dual"], 0, N),
     }  # fmt: skip
+    if k != 10:  # the network sorts exactly 10
+        del cases["sorting network, parallel"], cases["sorting network, serial"]
     load0 = os.getloadavg()
     res = _timed(cases, args.repeat)
     load1 = os.getloadavg()
     floor = res["P @ V (the floor)"][0]
-    print(f"S = {args.states:,}, A = 4, 10 successors per row, {N:,} rows; numba "
+    print(f"S = {args.states:,}, A = 4, {k} successors per row, {N:,} rows; numba "
           f"{K.n_threads()} threads, {chunks} chunks; best and median of {args.repeat}")
     for name, (best, med) in res.items():
         print(f"  {name:28s} {best * 1e3:8.2f} ms  {med * 1e3:8.2f} ms  {best / floor:5.2f}x floor")
-    for name in ("pairwise", "network"):
+    for name in ("pairwise", "selection", "dual") + (("network",) if k == 10 else ()):
         diff = float(np.max(np.abs(outs[name] - outs["kernel"])))
         print(f"  {name} against the package kernel: largest difference {diff:.1e}")
     print("load average {:.2f}, {:.2f}, {:.2f} before; {:.2f}, {:.2f}, {:.2f} after".format(
