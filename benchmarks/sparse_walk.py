@@ -91,12 +91,44 @@ def loading_pass(indptr, indices, data, v, bcol, vb, half, scale, out, lo, hi):
         out[r] = dot + T + xb + key[m - np.uint64(1)] * mass[0]  # every loaded value used
 
 
+#: The walks timed here (``_rows``'s ``how``).
+PAIRWISE, NETWORK, SELECTION, DUAL = 0, 1, 2, 3
+
+
 @njit(inline="always")
-def _walked(key, mass, m, left, vb, top, network):
-    """``sum(take * (vb - value))`` over the first ``left`` of walked mass in the value order
-    (from the top when ``top``), by the sorting network or by pairwise ranks."""
+def _selection(key, mass, m, left, vb, top):
+    """``sum(take * (vb - value))`` over the first ``left`` of walked mass, by repeated
+    selection of the lowest (``top``: highest) remaining value: a copy of the selection branch
+    of ``tabular._kernels.sparse_expectation``, which has no function of its own to call."""
     acc = 0.0
-    if network:
+    while left > 0.0 and m > 0:
+        b = np.uint64(0)
+        kb = key[0]
+        for i in range(np.uint64(1), m):
+            ki = key[i]
+            better = ki > kb if top else ki < kb
+            b = i if better else b
+            kb = ki if better else kb
+        x = mass[b]
+        if x >= left:
+            acc += left * (vb - kb)
+            break
+        acc += x * (vb - kb)
+        left -= x
+        m -= np.uint64(1)
+        key[b] = key[m]
+        mass[b] = mass[m]
+    return acc
+
+
+@njit(inline="always")
+def _walked(key, mass, m, left, vb, top, how):
+    """``sum(take * (vb - value))`` over the first ``left`` of walked mass in the value order
+    (from the top when ``top``), by the sorting network, by pairwise ranks or by selection."""
+    if how == SELECTION:
+        return _selection(key, mass, m, left, vb, top)
+    acc = 0.0
+    if how == NETWORK:
         net = NETWORK_10  # a global array: a compile-time constant for numba
         for q in range(net.shape[0]):
             i, j = net[q, 0], net[q, 1]
@@ -121,10 +153,11 @@ def _walked(key, mass, m, left, vb, top, network):
 
 
 @njit(inline="always")
-def _rows_by(indptr, indices, data, v, bcol, vb, half, scale, out, lo, hi, network):
-    """Rows ``lo:hi``: the dot product plus the optimistic gain, walked from the nearer end of
-    the order (as the package's kernel: from the top keeping ``T - rem`` when more than half
-    the walked mass moves)."""
+def _rows(indptr, indices, data, v, bcol, vb, half, scale, out, lo, hi, how):
+    """Rows ``lo:hi`` (at most 64 successors each): the dot product plus the optimistic gain,
+    by the dual (``how = DUAL``) or by a walk from the nearer end of the order (as the
+    package's kernel: from the top keeping ``T - rem`` when more than half the walked mass
+    moves)."""
     key, mass = np.empty(64), np.empty(64)
     for r in range(lo, hi):
         dot, T, xb, m = _load_rows(indptr, indices, data, v, bcol, key, mass, r)
@@ -134,77 +167,33 @@ def _rows_by(indptr, indices, data, v, bcol, vb, half, scale, out, lo, hi, netwo
         if rem > 0.0 and T > 0.0:
             if rem >= T:
                 gain = vb * T - pv
+            elif how == DUAL:
+                gain = max(rem * vb - K._lowest_mass_value(key, mass, m, rem), 0.0)
             else:
                 top = rem > 0.5 * T
-                acc = _walked(key, mass, m, T - rem if top else rem, vb, top, network)
+                acc = _walked(key, mass, m, T - rem if top else rem, vb, top, how)
                 gain = (vb * T - pv) - acc if top else acc
         out[r] = dot + gain
 
 
 @njit(boundscheck=False)
 def pairwise_ranks(indptr, indices, data, v, bcol, vb, half, scale, out, lo, hi):
-    _rows_by(indptr, indices, data, v, bcol, vb, half, scale, out, lo, hi, False)
+    _rows(indptr, indices, data, v, bcol, vb, half, scale, out, lo, hi, PAIRWISE)
 
 
 @njit(boundscheck=False)
 def sorting_network(indptr, indices, data, v, bcol, vb, half, scale, out, lo, hi):
-    _rows_by(indptr, indices, data, v, bcol, vb, half, scale, out, lo, hi, True)
-
-
-@njit(inline="always")
-def _selection(key, mass, m, left, vb, top):
-    """``sum(take * (vb - value))`` over the first ``left`` of walked mass, by repeated
-    selection of the lowest (``top``: highest) remaining value, as the kernel's short rows."""
-    acc = 0.0
-    while left > 0.0 and m > 0:
-        b = np.uint64(0)
-        kb = key[0]
-        for i in range(np.uint64(1), m):
-            ki = key[i]
-            better = ki > kb if top else ki < kb
-            b = i if better else b
-            kb = ki if better else kb
-        x = mass[b]
-        if x >= left:
-            acc += left * (vb - kb)
-            break
-        acc += x * (vb - kb)
-        left -= x
-        m -= np.uint64(1)
-        key[b] = key[m]
-        mass[b] = mass[m]
-    return acc
-
-
-@njit(inline="always")
-def _short_rows(indptr, indices, data, v, bcol, vb, half, scale, out, lo, hi, dual):
-    """Rows ``lo:hi`` (at most 64 successors each) valued by selection or by the dual only."""
-    key, mass = np.empty(64), np.empty(64)
-    for r in range(lo, hi):
-        dot, T, xb, m = _load_rows(indptr, indices, data, v, bcol, key, mass, r)
-        pv = dot - xb * vb
-        rem = scale * half[r]
-        gain = 0.0
-        if rem > 0.0 and T > 0.0:
-            if rem >= T:
-                gain = vb * T - pv
-            elif dual:
-                gain = max(rem * vb - K._lowest_mass_value(key, mass, m, rem), 0.0)
-            else:
-                top = rem > 0.5 * T
-                acc = _selection(key, mass, m, T - rem if top else rem, vb, top)
-                gain = (vb * T - pv) - acc if top else acc
-        out[r] = dot + gain
+    _rows(indptr, indices, data, v, bcol, vb, half, scale, out, lo, hi, NETWORK)
 
 
 @njit(boundscheck=False)
 def selection_walk(indptr, indices, data, v, bcol, vb, half, scale, out, lo, hi):
-    _short_rows(indptr, indices, data, v, bcol, vb, half, scale, out, lo, hi, False)
+    _rows(indptr, indices, data, v, bcol, vb, half, scale, out, lo, hi, SELECTION)
 
 
 @njit(boundscheck=False)
 def dual_walk(indptr, indices, data, v, bcol, vb, half, scale, out, lo, hi):
-    _short_rows(indptr, indices, data, v, bcol, vb, half, scale, out, lo, hi, True)
+    _rows(indptr, indices, data, v, bcol, vb, half, scale, out, lo, hi, DUAL)
 
 
 @njit(parallel=True)
