@@ -6,8 +6,10 @@ from __future__ import annotations
 
 import os
 import re
+import shutil
 import subprocess
 import sys
+import tempfile
 from pathlib import Path
 
 import numpy as np
@@ -32,6 +34,20 @@ from simlemma_app.cli import main
 def test_complex_input_is_refused_not_truncated(call, exc, needle):
     with pytest.raises(exc, match=needle):
         call()
+
+
+@pytest.fixture
+def tmp_path():
+    """A temporary directory with a short path, for this module instead of pytest's own.
+
+    The command line shortens an error line to ``cli.MAX_LINE`` characters, and these tests
+    require the whole path of the bad file in it. Under pytest's base directory the paths are
+    55-70 characters long (longer still in a worker of ``pytest -n``, which adds
+    ``popen-gwN/``), which leaves some messages a few characters over the limit; here they
+    are about 20 characters long, whatever the base directory."""
+    d = Path(tempfile.mkdtemp(prefix="sl-"))
+    yield d
+    shutil.rmtree(d, ignore_errors=True)
 
 
 def _cli(argv, capsys):

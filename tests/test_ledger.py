@@ -217,3 +217,36 @@ def test_parallel_workers_read_the_callers_results_directory(tmp_path, monkeypat
         text = json.dumps([r.evidence for r in res.claims], default=str)
         seen.append((str(tmp_path / "first") in text, str(tmp_path / "second") in text))
     assert seen == [(True, False), (False, True)]
+
+
+@pytest.mark.parametrize("caller_dir_exists", [True, False])
+def test_a_task_from_another_process_runs_with_the_callers_results_and_directory(
+    tmp_path, monkeypatch, caller_dir_exists
+):
+    # What a worker of any backend (loky, or a dask worker on another host) does with the
+    # caller's (pid, cwd, $SIMLEMMA_RESULTS): take them for the task, then restore its own. A
+    # caller directory the worker cannot see (another host) is left alone; the results
+    # directory is still the caller's.
+    import os
+
+    from proofs_check import runner
+
+    worker_dir, caller_dir = tmp_path / "worker", tmp_path / "caller"
+    worker_dir.mkdir()
+    if caller_dir_exists:
+        caller_dir.mkdir()
+    monkeypatch.chdir(worker_dir)
+    monkeypatch.setenv("SIMLEMMA_RESULTS", "worker-results")
+    caller = (os.getpid() + 1, str(caller_dir), "caller-results")
+    with runner._as_caller(caller):
+        inside = (os.getcwd(), os.environ.get("SIMLEMMA_RESULTS"))
+    after = (os.getcwd(), os.environ.get("SIMLEMMA_RESULTS"))
+    assert inside == (str(caller_dir if caller_dir_exists else worker_dir), "caller-results")
+    assert after == (str(worker_dir), "worker-results")
+    # a caller without $SIMLEMMA_RESULTS: the variable is unset for the task, then restored
+    with runner._as_caller((os.getpid() + 1, str(worker_dir), None)):
+        assert "SIMLEMMA_RESULTS" not in os.environ
+    assert os.environ["SIMLEMMA_RESULTS"] == "worker-results"
+    # the caller's own process (threads share its environment): nothing is touched
+    with runner._as_caller((os.getpid(), str(caller_dir), "caller-results")):
+        assert (os.getcwd(), os.environ["SIMLEMMA_RESULTS"]) == after

@@ -8,6 +8,9 @@ variant = the plain one on augmented values, ``eps_t = 0`` returns ``p_hat``).
 
 import importlib.util
 import json
+import os
+import subprocess
+import sys
 
 import numpy as np
 import pytest
@@ -498,20 +501,33 @@ def test_failed_lp_raises_naming_the_row(monkeypatch):
 # ---------------------------------------------------------------- the bench command
 
 
-def test_bench_quick_runs_and_writes_json(tmp_path, capsys):
-    """Checks the command runs and reports every case; timings are not asserted."""
-    from simlemma_app.cli import main
+def _bench_in_a_fresh_process(tmp_path, only: str) -> tuple[int, str, dict]:
+    """``simlemma bench --quick --only ONLY --json F`` in its own interpreter: the exit status,
+    standard output and the JSON report.
 
+    Not ``main()`` in this process: the solver section collects garbage before every timed
+    call (``bench_solvers._time_interleaved``), and late in the suite this process holds
+    millions of objects, so each collection walks all of them (measured: the quick bench took
+    2.5x-3.7x its own time in-process; ``gc.freeze()`` removes the difference)."""
     out = tmp_path / "bench.json"
+    proc = subprocess.run(
+        [sys.executable, "-m", "simlemma_app", "bench", "--quick", "--only", only, "--json",
+         str(out)],
+        capture_output=True, text=True, env={**os.environ, "MPLBACKEND": "Agg"},
+    )  # fmt: skip
+    assert "Traceback" not in proc.stderr, proc.stderr
+    return proc.returncode, proc.stdout, json.loads(out.read_text())
+
+
+def test_bench_quick_runs_and_writes_json(tmp_path):
+    """Checks the command runs and reports every case; timings are not asserted."""
     # every section but deep, which has its own test below
     only = "dense,sparse,planning,solve,explore,commands,threads"
-    code = main(["bench", "--quick", "--only", only, "--json", str(out)])
-    report = json.loads(out.read_text())
+    code, text, report = _bench_in_a_fresh_process(tmp_path, only)
     assert {"machine", "cases", "targets"} <= set(report)
     # --quick fails only for a target it measured at full size (the RiverSwim plan is one)
     full_size_failed = [t for t in report["targets"] if t["pass"] is False and t["full_size"]]
     assert code == (1 if full_size_failed else 0)
-    text = capsys.readouterr().out
     assert "PASS" in text or "FAIL" in text
 
 
@@ -520,16 +536,13 @@ def test_bench_quick_reports_the_deep_targets(tmp_path):
     CFN ratio against the bare networks' ceiling; the SB3 one is SKIP when
     stable-baselines3 is not installed."""
     pytest.importorskip("torch")
-    from simlemma_app.cli import main
-
-    out = tmp_path / "bench.json"
-    assert main(["bench", "--quick", "--only", "deep", "--json", str(out)]) == 0
-    report = json.loads(out.read_text())["targets"]
-    targets = [t["target"] for t in report]
+    code, _, report = _bench_in_a_fresh_process(tmp_path, "deep")
+    assert code == 0
+    targets = [t["target"] for t in report["targets"]]
     assert len(targets) == 6
     assert any("steps/s" in t for t in targets) and any("knownness" in t for t in targets)
     assert any("bare networks' ratio" in t for t in targets)
-    sb3 = next(t for t in report if "stable-baselines3" in t["target"])
+    sb3 = next(t for t in report["targets"] if "stable-baselines3" in t["target"])
     assert (sb3["pass"] is None) == (importlib.util.find_spec("stable_baselines3") is None)
 
 

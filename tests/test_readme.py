@@ -37,7 +37,8 @@ def test_ci_runs_the_readme_test_command():
     m = re.search(r"<!-- test-command:start -->\n```bash\n(.*?)\n```", README, flags=re.S)
     assert m, "README has no marked test command"
     assert m.group(1) == ('python -m venv .venv && .venv/bin/pip install -e ".[test]" && '
-                          ".venv/bin/python -m pytest -q && .venv/bin/ruff check .")
+                          ".venv/bin/python -m pytest -q -n 2 --dist loadfile && "
+                          ".venv/bin/ruff check .")
     assert "test-command:start" in (ROOT / ".ci" / "run").read_text()
 
 
