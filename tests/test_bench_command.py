@@ -116,3 +116,27 @@ def test_the_dense_row_says_whether_its_kernel_ran_in_parallel(threads, break_ev
     monkeypatch.setattr(K, "n_threads", lambda: threads)
     assert bench._parallel_note(entries, 4_000) == (expected.startswith("ran in parallel"),
                                                     expected)
+
+
+@pytest.mark.parametrize("S, break_even, expected", [
+    (1000, 1 << 20, "; backups ran in parallel (break-even 1,048,576 entries in this process)"),
+    (1000, 1 << 62, "; backups ran serially: this process measured its break-even "
+                     "at 4,611,686,018,427,387,904 entries, above this input's "
+                     "4,000,000"),
+    (100, 1 << 20, "; backups ran serially (below 1,048,576 entries)"),
+])  # fmt: skip
+def test_the_solve_rows_say_whether_their_backups_ran_in_parallel(S, break_even, expected,
+                                                                   monkeypatch):
+    # tabular.solve's backups split into chunks by the model's S * A * S entries; a process
+    # whose break-even measurement found none (as in the full run of 2026-12-21 23:31) times
+    # the serial kernels, and the auto rows must say so.
+    pytest.importorskip("numba")
+    from types import SimpleNamespace
+
+    from simlemma_app.commands import bench_solvers
+    from tabular import _kernels as K
+
+    monkeypatch.setattr(K, "_parallel_min", break_even)
+    monkeypatch.setattr(K, "n_threads", lambda: 2)
+    mdp = SimpleNamespace(n_states=S, n_actions=4)
+    assert bench_solvers._backups_note(mdp) == expected

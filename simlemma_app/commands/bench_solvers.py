@@ -377,6 +377,22 @@ def _sup_error(v: Any, v_star: np.ndarray) -> float:
     return float(np.max(np.abs(np.asarray(v, dtype=np.float64) - v_star)))
 
 
+def _backups_note(mdp) -> str:
+    """Whether ``tabular.solve``'s compiled backups on ``mdp`` run in parallel chunks in this
+    process (``"; backups ran in parallel ..."`` or ``"; backups ran serially ..."``), from the
+    break-even in use after the timed calls: they split into chunks only when the model's
+    ``S * A * S`` entries reach it (``tabular._kernels.chunks``), and a process whose
+    measurement found none times the serial kernels. Empty without numba."""
+    from tabular.optimistic import numba_available
+
+    if not numba_available():
+        return ""
+    from .bench import _parallel_note
+
+    S, A = mdp.n_states, mdp.n_actions
+    return "; backups " + _parallel_note(S * A * S, S * A)[1]
+
+
 def _ours(mdp, v_star: np.ndarray) -> list[_Contestant]:
     """Every method of :func:`tabular.solve` on one model."""
     import tabular
@@ -391,7 +407,7 @@ def _ours(mdp, v_star: np.ndarray) -> list[_Contestant]:
 
         def report(res, method=method):
             work = f"{res.backups} backups, {res.sweeps} sweeps, {res.evaluations} LU"
-            note = f"route {res.method}: {work}" if method == "auto" else work
+            note = f"route {res.method}: {work}{_backups_note(mdp)}" if method == "auto" else work
             return res.iterations, res.v, res.error_bound, note
 
         threads = _faster_threads(lambda call=call: call(mdp))[0] if method == "pi" else 1
@@ -575,7 +591,8 @@ def _tight_case(mm: Any, mdp, Pt, v_star, repeat) -> list[dict[str, Any]]:
 
     def report_ours(res):
         work = f"{res.backups} backups, {res.sweeps} sweeps, {res.evaluations} LU"
-        return res.iterations, res.v, res.error_bound, f"route {res.method}: {work}"
+        return res.iterations, res.v, res.error_bound, f"route {res.method}: {work}" + \
+            _backups_note(mdp)
 
     def report_pi(o):
         v = np.array(o.V)
